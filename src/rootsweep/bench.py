@@ -1,0 +1,188 @@
+"""Throughput benchmark: S steps of a dense polydisperse packing at 100 kPa in a 6-wall box.
+
+The packing is built untimed and cached on disk.  Small packings (N <= BASE_MAX) are
+compacted directly; larger ones are built by tiling k^3 copies of a compacted sample of
+about N / k^3 grains side by side, dropping the few surplus grains at random, and letting
+the tiled box settle under the servo walls (see benchmarks/README.md).
+"""
+
+import json
+import math
+import os
+import resource
+import time
+from pathlib import Path
+
+import numpy as np
+
+BASE_MAX = 8000          # largest sample compacted directly
+PRESSURE = 1e5           # Pa
+D50 = 1e-3               # m
+SETTLE_STEPS = 1000      # servo steps after tiling
+
+
+def cache_dir():
+    d = Path(os.environ.get("ROOTSWEEP_CACHE", Path.home() / ".cache" / "rootsweep")) / "bench"
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def _compile_probe():
+    """Compile (or load from the Numba cache) the kernels on a two-grain system."""
+    from .dem import simulate
+    from .dem.system import System, Walls
+    t0 = time.perf_counter()
+    r = 0.5e-3
+    s = System(np.array([[1e-3, 1e-3, 1e-3], [2e-3, 1e-3, 1e-3]]), [r, r],
+               walls=Walls.box(0.0, 3e-3))
+    s.walls.servo(PRESSURE)
+    s.run(2)
+    s.rebuild()
+    from .dem import diagnostics as dg
+    dg.unbalanced_force_ratio(s)
+    dg.coordination_number(s)
+    elapsed = time.perf_counter() - t0
+    hits = sum(simulate.advance.stats.cache_hits.values())
+    return elapsed, "cached" if hits > 0 else "cold"
+
+
+def _save(path, system):
+    i, j, h = system.history_pairs()
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, pos=system.by_id("pos"), rad=system.by_id("rad"), vel=system.by_id("vel"),
+             omg=system.by_id("omg"), walls=system.walls.pos, hi=i, hj=j, hh=h)
+    os.replace(tmp, path)
+
+
+def _load(path):
+    from .dem.system import System, Walls
+    z = np.load(path)
+    w = Walls(pos=z["walls"].copy())
+    s = System(z["pos"], z["rad"], walls=w, vel=z["vel"], omg=z["omg"],
+               hist_pairs=(z["hi"], z["hj"], z["hh"]))
+    return s
+
+
+def compact_sample(n, seed, progress=None):
+    """A compacted sample of n grains: frictionless servo compaction to 100 kPa, then the
+    Table I friction restored and re-equilibrated."""
+    from .dem.system import ContactLaw, System, Walls
+    from .scenes.cloud import lattice_cloud, uniform_radii
+    from .scenes.compaction import equilibrate
+    rng = np.random.default_rng(seed)
+    rad = uniform_radii(n, D50, 0.3, rng)
+    pos, side = lattice_cloud(rad, rng)
+    s = System(pos, rad, law=ContactLaw(phi_c_deg=0.0), walls=Walls.box(0.0, side))
+    equilibrate(s, PRESSURE, unbalanced_tol=0.02, progress=progress)
+    s2 = System(s.by_id("pos"), s.by_id("rad"), law=ContactLaw(), walls=s.walls.copy(),
+                vel=s.by_id("vel"), omg=s.by_id("omg"))
+    equilibrate(s2, PRESSURE, unbalanced_tol=0.02, progress=progress)
+    return s2
+
+
+def tile(system, k, n_target, seed):
+    """k^3 copies of a compacted sample side by side, trimmed to n_target grains."""
+    from .dem.system import System, Walls
+    w = system.walls.pos
+    lo = np.array([w[0], w[2], w[4]])
+    size = np.array([w[1] - w[0], w[3] - w[2], w[5] - w[4]])
+    pos0 = system.by_id("pos") - lo
+    rad0 = system.by_id("rad")
+    hi0, hj0, hh0 = system.history_pairs()
+    nb = len(rad0)
+    pos, rad, hi, hj, hh = [], [], [], [], []
+    t = 0
+    for a in range(k):
+        for b in range(k):
+            for c in range(k):
+                pos.append(pos0 + size * np.array([a, b, c]))
+                rad.append(rad0)
+                hi.append(hi0 + t * nb)
+                hj.append(hj0 + t * nb)
+                hh.append(hh0)
+                t += 1
+    pos = np.concatenate(pos)
+    rad = np.concatenate(rad)
+    hi, hj, hh = np.concatenate(hi), np.concatenate(hj), np.concatenate(hh)
+    keep = np.ones(len(rad), bool)
+    surplus = len(rad) - n_target
+    if surplus > 0:
+        keep[np.random.default_rng(seed + 1).choice(len(rad), surplus, replace=False)] = False
+    new_id = np.cumsum(keep) - 1
+    ok = keep[hi] & keep[hj]
+    s = System(pos[keep], rad[keep], walls=Walls.box(0.0, size * k),
+               hist_pairs=(new_id[hi[ok]], new_id[hj[ok]], hh[ok]))
+    s.walls.servo(PRESSURE)
+    s.run(SETTLE_STEPS)
+    return s
+
+
+def bench_packing(n, seed=0, progress=None):
+    """The cached dense packing of n grains (built on first use)."""
+    path = cache_dir() / f"packing_n{n}_seed{seed}.npz"
+    if path.exists():
+        return _load(path), True
+    k = max(1, math.ceil((n / BASE_MAX) ** (1.0 / 3.0)))
+    base = compact_sample(math.ceil(n / k ** 3), seed, progress)
+    s = base if k == 1 else tile(base, k, n, seed)
+    if k == 1 and s.n != n:
+        raise RuntimeError("internal: wrong particle count")
+    _save(path, s)
+    return _load(path), False
+
+
+def run_bench(particles, steps, threads=None, seed=0, progress=None):
+    """Time `steps` steps of the dense packing; returns the result dict."""
+    import numba
+    if threads is not None:
+        numba.set_num_threads(int(threads))
+    compile_s, cache_state = _compile_probe()
+    system, cached = bench_packing(particles, seed, progress)
+    system.walls.servo(PRESSURE)
+    system.run(1)  # touch every array once (page faults) before timing
+    t0 = time.perf_counter()
+    system.run(steps)
+    wall = time.perf_counter() - t0
+    from .dem import diagnostics as dg
+    return {
+        "particles": int(system.n),
+        "steps": int(steps),
+        "dt": float(system.dt),
+        "contacts_per_particle": float(dg.coordination_number(system)),
+        "wall_s": float(wall),
+        "particle_steps_per_s": float(system.n * steps / wall),
+        "compile_s": float(compile_s),
+        "threads": int(numba.get_num_threads()),
+        "peak_rss_mb": float(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0),
+        "state_sha256": system.state_sha256(),
+        # beyond the fixed keys, printed only in the human-readable form
+        "_compile": cache_state,
+        "_packing_cached": bool(cached),
+        "_rebuilds": int(system.rebuilds),
+        "_cores": os.cpu_count(),
+    }
+
+
+JSON_KEYS = ("particles", "steps", "dt", "contacts_per_particle", "wall_s",
+             "particle_steps_per_s", "compile_s", "threads", "peak_rss_mb", "state_sha256")
+
+
+def format_json(result):
+    return json.dumps({k: result[k] for k in JSON_KEYS})
+
+
+def format_text(r):
+    return "\n".join([
+        f"particles              {r['particles']}",
+        f"steps                  {r['steps']}",
+        f"dt                     {r['dt']:.4e} s",
+        f"contacts per particle  {r['contacts_per_particle']:.3f}",
+        f"wall time              {r['wall_s']:.3f} s",
+        f"particle-steps / s     {r['particle_steps_per_s']:.4e}",
+        f"JIT compile            {r['compile_s']:.2f} s ({r['_compile']})",
+        f"threads                {r['threads']} (cores: {r['_cores']})",
+        f"peak RSS               {r['peak_rss_mb']:.0f} MB",
+        f"packing                {'from cache' if r['_packing_cached'] else 'built now'}",
+        f"neighbour rebuilds     {r['_rebuilds']}",
+        f"state sha256           {r['state_sha256']}",
+    ])

@@ -1,0 +1,181 @@
+"""State diagnostics: contact list, energies, unbalanced force, stresses, porosity.
+
+These run between chunks of steps (output intervals), never inside the step loop.
+Reductions are serial loops in a fixed order, so they are thread-count independent.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .contact_law import stiffnesses, surface_normal_stiffness
+from .walls import ABSENT, wall_areas, wall_gap
+
+
+@njit(cache=True)
+def active_contacts(pos, rad, row, pj, hist):
+    """Touching pairs: (i, j, overlap, normal force magnitude, force on j (3), shear (3),
+    rolling moment (3), branch vector i->j (3)). Normal force from the current geometry."""
+    n = pos.shape[0]
+    cnt = 0
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[j, a] - pos[i, a]) ** 2
+            if d2 < (rad[i] + rad[j]) ** 2:
+                cnt += 1
+    ci = np.empty(cnt, dtype=np.int64)
+    cj = np.empty(cnt, dtype=np.int64)
+    delta = np.empty(cnt)
+    branch = np.empty((cnt, 3))
+    shear = np.empty((cnt, 3))
+    roll = np.empty((cnt, 3))
+    q = 0
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[j, a] - pos[i, a]) ** 2
+            if d2 < (rad[i] + rad[j]) ** 2:
+                ci[q] = i
+                cj[q] = j
+                delta[q] = rad[i] + rad[j] - math.sqrt(d2)
+                for a in range(3):
+                    branch[q, a] = pos[j, a] - pos[i, a]
+                    shear[q, a] = hist[k, a]
+                    roll[q, a] = hist[k, 3 + a]
+                q += 1
+    return ci, cj, delta, branch, shear, roll
+
+
+def contact_table(system):
+    """Active contacts of a System as a dict of arrays (original particle ids in i/j)."""
+    s = system
+    ci, cj, delta, branch, shear, roll = active_contacts(s.pos, s.rad, s.row, s.pj, s.hist)
+    kn = 2.0 * s.law.Ec * s.rad[ci] * s.rad[cj] / (s.rad[ci] + s.rad[cj])
+    fn = kn * delta
+    normal = branch / np.linalg.norm(branch, axis=1)[:, None] if len(ci) else branch
+    force = fn[:, None] * normal + shear
+    return dict(i=s.ids[ci], j=s.ids[cj], index_i=ci, index_j=cj, overlap=delta,
+                normal_force=fn, normal=normal, force=force, shear_force=shear,
+                rolling_moment=roll, branch=branch)
+
+
+@njit(cache=True)
+def wall_contacts(pos, rad, wall_pos, wall_mode, ec):
+    """Grain-wall contacts: (particle index, wall, overlap, normal force magnitude)."""
+    n = pos.shape[0]
+    cnt = 0
+    for i in range(n):
+        for w in range(6):
+            if wall_mode[w] != ABSENT and wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2) < 0:
+                cnt += 1
+    pi = np.empty(cnt, dtype=np.int64)
+    pw = np.empty(cnt, dtype=np.int64)
+    ov = np.empty(cnt)
+    fm = np.empty(cnt)
+    q = 0
+    for i in range(n):
+        for w in range(6):
+            if wall_mode[w] == ABSENT:
+                continue
+            g = wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2)
+            if g < 0:
+                pi[q] = i
+                pw[q] = w
+                ov[q] = -g
+                fm[q] = -g * surface_normal_stiffness(ec, rad[i])
+                q += 1
+    return pi, pw, ov, fm
+
+
+def kinetic_energy(system):
+    """Translational + rotational kinetic energy from the stored (half-step) velocities."""
+    s = system
+    v2 = np.einsum("ij,ij->i", s.vel, s.vel)
+    w2 = np.einsum("ij,ij->i", s.omg, s.omg)
+    return float(0.5 * np.sum(v2 / s.inv_m) + 0.5 * np.sum(w2 / s.inv_i))
+
+
+def elastic_energy(system):
+    """Energy stored in the normal, shear and rolling springs and in the walls."""
+    s = system
+    c = contact_table(s)
+    ri, rj = s.rad[c["index_i"]], s.rad[c["index_j"]]
+    kn, ks, kr = stiffnesses_np(ri, rj, s.law)
+    e = 0.5 * np.sum(kn * c["overlap"] ** 2)
+    if ks.size and s.law.alpha_s > 0:
+        e += 0.5 * np.sum(np.einsum("ij,ij->i", c["shear_force"], c["shear_force"]) / ks)
+    if kr.size and s.law.alpha_r > 0 and s.law.alpha_s > 0:
+        e += 0.5 * np.sum(np.einsum("ij,ij->i", c["rolling_moment"], c["rolling_moment"]) / kr)
+    pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+    e += 0.5 * np.sum(fm * ov)
+    return float(e)
+
+
+def stiffnesses_np(ri, rj, law):
+    kn = 2.0 * law.Ec * ri * rj / (ri + rj)
+    ks = law.alpha_s * kn
+    kr = law.alpha_r * ri * rj * ks
+    return kn, ks, kr
+
+
+def unbalanced_force_ratio(system):
+    """Mean resultant force on the particles over the mean contact force (Yade's measure)."""
+    s = system
+    c = contact_table(s)
+    pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+    forces = np.concatenate([np.linalg.norm(c["force"], axis=1), fm])
+    if forces.size == 0 or forces.mean() == 0.0:
+        return math.inf
+    return float(np.linalg.norm(s.frc, axis=1).mean() / forces.mean())
+
+
+def wall_stresses(system):
+    """Normal stress on each wall (Pa, compression positive) from the last step's forces."""
+    s = system
+    areas = wall_areas(s.walls.pos)
+    return s.walls.force / areas
+
+
+def love_weber_stress(system):
+    """Average stress tensor of the box, sum over contacts of (x_c - x_p) (x) f_c / V.
+
+    Includes the wall contacts, so that in equilibrium it equals the stress given by the
+    wall forces.  Compression positive (soil mechanics sign)."""
+    s = system
+    c = contact_table(s)
+    # internal contacts: sum over both grains of -(x_c - x_p) (x) f = f_on_j (x) branch_ij
+    sig = np.einsum("ca,cb->ab", c["force"], c["branch"])
+    pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+    for p, w, o, f in zip(pi, pw, ov, fm):
+        a = w // 2
+        out = -1.0 if w % 2 == 0 else 1.0  # outward normal of the wall
+        lever = np.zeros(3)
+        lever[a] = out * (s.rad[p] - 0.5 * o)
+        force = np.zeros(3)
+        force[a] = -out * f  # the wall pushes the grain inward
+        sig -= np.outer(force, lever)
+    return 0.5 * (sig + sig.T) / box_volume(s.walls.pos)
+
+
+def box_volume(wall_pos):
+    return float((wall_pos[1] - wall_pos[0]) * (wall_pos[3] - wall_pos[2])
+                 * (wall_pos[5] - wall_pos[4]))
+
+
+def porosity(system):
+    """1 - solid volume / box volume (spheres inside the walls; overlaps neglected)."""
+    s = system
+    vs = np.sum(4.0 / 3.0 * math.pi * s.rad ** 3)
+    return float(1.0 - vs / box_volume(s.walls.pos))
+
+
+def coordination_number(system):
+    """Mean number of contacts per particle (grain-grain contacts only)."""
+    c = contact_table(system)
+    return 2.0 * len(c["i"]) / len(system.rad)

@@ -1,0 +1,255 @@
+"""The compiled time loop: pair forces, gather + walls + integration, wall servo.
+
+``advance`` runs up to ``nsteps`` steps inside compiled code and returns early only when
+the neighbour list must be rebuilt or the run blew up.  Race-free and deterministic:
+
+1. pair loop, parallel over particles i: each row of the half list is computed by one
+   thread; the force on i is summed in that thread, the reaction on j is stored per pair;
+2. particle loop, parallel over fixed blocks of particles: each particle gathers the
+   reactions stored for it (transposed index, ascending pair order), adds the wall
+   contacts, and is integrated; per-block partial sums (wall forces, stiffness, the
+   largest displacement and overlap) are reduced serially in block order.
+
+Nothing depends on how the iterations are split among threads, so the results are
+bit-identical for any thread count.
+"""
+
+import numpy as np
+from numba import njit, prange
+
+from .contact_law import sphere_sphere, surface_normal_stiffness
+from .integrator import kick_drift
+from .walls import ABSENT, servo_update, wall_gap
+
+BLOCK = 256  # particles per reduction block (fixed: the sum order must not depend on threads)
+
+# status codes returned by advance
+DONE = 0
+REBUILD = 1
+NONFINITE = 2
+DEEP_OVERLAP = 3
+
+# layout of the parameter vector
+P_DT, P_EC, P_ALPHA_S, P_ALPHA_R, P_TAN_PHI, P_ETA_R, P_DAMPING, P_SKIN, P_MAX_OVERLAP, \
+    P_SERVO_GAIN, P_SERVO_MAX_STEP = range(11)
+NPARAM = 11
+
+
+@njit(cache=True, parallel=True)
+def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
+                dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
+    """Contact forces of every listed pair; row-owned sums into frc/trq, reactions into out."""
+    n = pos.shape[0]
+    for i in prange(n):
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        tx = 0.0
+        ty = 0.0
+        tz = 0.0
+        worst = 0.0
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
+        ri = rad[i]
+        vxi = vel[i, 0]
+        vyi = vel[i, 1]
+        vzi = vel[i, 2]
+        wxi = omg[i, 0]
+        wyi = omg[i, 1]
+        wzi = omg[i, 2]
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
+             fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
+                xi, yi, zi, pos[j, 0], pos[j, 1], pos[j, 2], ri, rad[j],
+                vxi, vyi, vzi, vel[j, 0], vel[j, 1], vel[j, 2],
+                wxi, wyi, wzi, omg[j, 0], omg[j, 1], omg[j, 2],
+                hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
+                dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+            hist[k, 0] = fsx
+            hist[k, 1] = fsy
+            hist[k, 2] = fsz
+            hist[k, 3] = mrx
+            hist[k, 4] = mry
+            hist[k, 5] = mrz
+            out[k, 0] = cfx
+            out[k, 1] = cfy
+            out[k, 2] = cfz
+            out[k, 3] = tjx
+            out[k, 4] = tjy
+            out[k, 5] = tjz
+            if touch:
+                fx -= cfx
+                fy -= cfy
+                fz -= cfz
+                tx += tix
+                ty += tiy
+                tz += tiz
+                rmin = ri if ri < rad[j] else rad[j]
+                ratio = delta / rmin
+                if ratio > worst:
+                    worst = ratio
+        frc[i, 0] = fx
+        frc[i, 1] = fy
+        frc[i, 2] = fz
+        trq[i, 0] = tx
+        trq[i, 1] = ty
+        trq[i, 2] = tz
+        ovr[i] = worst
+
+
+@njit(cache=True, parallel=True)
+def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
+                     wall_pos, wall_mode, ec, dt, damping,
+                     b_wf, b_wk, b_disp, b_ov, b_bad):
+    """Gather reactions, add wall contacts, integrate; per-block partial reductions."""
+    n = pos.shape[0]
+    nb = b_disp.shape[0]
+    for b in prange(nb):
+        for w in range(6):
+            b_wf[b, w] = 0.0
+            b_wk[b, w] = 0.0
+        dmax = 0.0
+        omax = 0.0
+        bad = -1
+        for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
+            fx = frc[i, 0]
+            fy = frc[i, 1]
+            fz = frc[i, 2]
+            tx = trq[i, 0]
+            ty = trq[i, 1]
+            tz = trq[i, 2]
+            for q in range(trow[i], trow[i + 1]):
+                k = tlist[q]
+                fx += out[k, 0]
+                fy += out[k, 1]
+                fz += out[k, 2]
+                tx += out[k, 3]
+                ty += out[k, 4]
+                tz += out[k, 5]
+            ri = rad[i]
+            if ovr[i] > omax:
+                omax = ovr[i]
+            # frictionless walls: normal force only
+            for w in range(6):
+                if wall_mode[w] == ABSENT:
+                    continue
+                a = w // 2
+                side = w % 2
+                gap = wall_gap(pos[i, a], ri, wall_pos[w], side)
+                if gap < 0.0:
+                    kw = surface_normal_stiffness(ec, ri)
+                    fw = -kw * gap  # eq. 1, along the wall's inward normal
+                    if side == 0:
+                        if a == 0:
+                            fx += fw
+                        elif a == 1:
+                            fy += fw
+                        else:
+                            fz += fw
+                    else:
+                        if a == 0:
+                            fx -= fw
+                        elif a == 1:
+                            fy -= fw
+                        else:
+                            fz -= fw
+                    b_wf[b, w] += fw
+                    b_wk[b, w] += kw
+                    if -gap / ri > omax:
+                        omax = -gap / ri
+            frc[i, 0] = fx
+            frc[i, 1] = fy
+            frc[i, 2] = fz
+            trq[i, 0] = tx
+            trq[i, 1] = ty
+            trq[i, 2] = tz
+            im = inv_m[i]
+            ii = inv_i[i]
+            pos[i, 0], vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
+            pos[i, 1], vel[i, 1] = kick_drift(pos[i, 1], vel[i, 1], fy, im, dt, damping)
+            pos[i, 2], vel[i, 2] = kick_drift(pos[i, 2], vel[i, 2], fz, im, dt, damping)
+            _, omg[i, 0] = kick_drift(0.0, omg[i, 0], tx, ii, dt, damping)
+            _, omg[i, 1] = kick_drift(0.0, omg[i, 1], ty, ii, dt, damping)
+            _, omg[i, 2] = kick_drift(0.0, omg[i, 2], tz, ii, dt, damping)
+            dx = pos[i, 0] - pos0[i, 0]
+            dy = pos[i, 1] - pos0[i, 1]
+            dz = pos[i, 2] - pos0[i, 2]
+            d2 = dx * dx + dy * dy + dz * dz
+            if not (d2 < np.inf):  # NaN or inf in position
+                if bad < 0:
+                    bad = i
+            elif d2 > dmax:
+                dmax = d2
+            if not (abs(omg[i, 0]) + abs(omg[i, 1]) + abs(omg[i, 2]) < np.inf):
+                if bad < 0:
+                    bad = i
+        b_disp[b] = dmax
+        b_ov[b] = omax
+        b_bad[b] = bad
+
+
+@njit(cache=True)
+def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq,
+            row, pj, hist, out, trow, tlist,
+            wall_pos, wall_vel, wall_mode, wall_target, wall_force, wall_stiff,
+            params, rolling, info):
+    """Run up to nsteps steps. Returns (status, steps done).
+
+    info receives: [0] largest overlap / radius seen in the last step, [1] index of the
+    first non-finite particle (or -1), [2] largest squared displacement since the build.
+    """
+    n = pos.shape[0]
+    dt = params[P_DT]
+    ec = params[P_EC]
+    alpha_s = params[P_ALPHA_S]
+    alpha_r = params[P_ALPHA_R]
+    tan_phi = params[P_TAN_PHI]
+    eta_r = params[P_ETA_R]
+    damping = params[P_DAMPING]
+    half_skin2 = (0.5 * params[P_SKIN]) ** 2
+    max_ov = params[P_MAX_OVERLAP]
+    gain = params[P_SERVO_GAIN]
+    max_step = params[P_SERVO_MAX_STEP]
+    nb = (n + BLOCK - 1) // BLOCK
+    b_wf = np.zeros((nb, 6))
+    b_wk = np.zeros((nb, 6))
+    b_disp = np.zeros(nb)
+    b_ov = np.zeros(nb)
+    b_bad = np.zeros(nb, dtype=np.int64)
+    ovr = np.zeros(n)
+    for step in range(nsteps):
+        pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
+                    dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+        gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
+                         wall_pos, wall_mode, ec, dt, damping,
+                         b_wf, b_wk, b_disp, b_ov, b_bad)
+        dmax = 0.0
+        omax = 0.0
+        bad = -1
+        for w in range(6):
+            wall_force[w] = 0.0
+            wall_stiff[w] = 0.0
+        for b in range(nb):
+            for w in range(6):
+                wall_force[w] += b_wf[b, w]
+                wall_stiff[w] += b_wk[b, w]
+            if b_disp[b] > dmax:
+                dmax = b_disp[b]
+            if b_ov[b] > omax:
+                omax = b_ov[b]
+            if bad < 0 and b_bad[b] >= 0:
+                bad = b_bad[b]
+        info[0] = omax
+        info[1] = bad
+        info[2] = dmax
+        if bad >= 0:
+            return NONFINITE, step + 1
+        if omax > max_ov:
+            return DEEP_OVERLAP, step + 1
+        servo_update(wall_pos, wall_vel, wall_force, wall_stiff, wall_mode, wall_target,
+                     gain, max_step, dt)
+        if dmax > half_skin2:
+            return REBUILD, step + 1
+    return DONE, nsteps

@@ -1,0 +1,333 @@
+"""A DEM system: particle state (structure of arrays), walls, contact list and time loop.
+
+Python orchestrates only the rare events (neighbour rebuilds, errors); every step runs in
+compiled code (``simulate.advance``), many steps per call.
+"""
+
+import hashlib
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import simulate
+from .cell_list import build_pairs, cell_grid, cell_order, transpose_pairs
+from .history import NHIST, carry_history
+from .timestep import a_priori_time_step, critical_time_step
+from .walls import ABSENT, FIXED, SERVO
+
+
+class InstabilityError(RuntimeError):
+    """The run blew up (non-finite state or overlaps beyond the allowed depth)."""
+
+
+class ConfigError(ValueError):
+    """A parameter is outside its allowed range (raised before any compute)."""
+
+
+def check_range(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
+    """Raise ConfigError naming the key and the allowed range if value is outside it."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{name} = {value!r} is not a number") from None
+    bad = not math.isfinite(v)
+    if lo is not None:
+        bad |= v <= lo if lo_open else v < lo
+    if hi is not None:
+        bad |= v >= hi if hi_open else v > hi
+    if bad:
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        rng = f"{left}{'-inf' if lo is None else lo}, {'inf' if hi is None else hi}{right}"
+        raise ConfigError(f"{name} = {value!r} is outside the allowed range {rng}")
+    return v
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Parameters of the contact law (Table I defaults)."""
+    Ec: float = 5e8            # stiffness modulus [Pa], eq. 4
+    alpha_s: float = 0.3       # shear to normal stiffness ratio
+    alpha_r: float = 5.0       # rolling to shear stiffness ratio
+    phi_c_deg: float = 19.0    # contact friction angle [deg]
+    eta_r: float = 0.55        # plastic rolling coefficient
+
+    def __post_init__(self):
+        check_range("Ec", self.Ec, 0, None, lo_open=True)
+        check_range("alpha_s", self.alpha_s, 0, None)
+        check_range("alpha_r", self.alpha_r, 0, None)
+        check_range("phi_c_deg", self.phi_c_deg, 0, 90, hi_open=True)
+        check_range("eta_r", self.eta_r, 0, None)
+
+    @property
+    def tan_phi(self):
+        return math.tan(math.radians(self.phi_c_deg))
+
+    @property
+    def rolling(self):
+        """Whether the rolling spring exists at all (else the kernel skips it)."""
+        return self.eta_r > 0.0 and self.alpha_r > 0.0 and self.alpha_s > 0.0
+
+
+@dataclass
+class Walls:
+    """Six axis-aligned walls: positions, velocities, control modes, target stresses."""
+    pos: np.ndarray
+    vel: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    mode: np.ndarray = field(default_factory=lambda: np.full(6, FIXED, dtype=np.int64))
+    target: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    force: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    stiffness: np.ndarray = field(default_factory=lambda: np.zeros(6))
+
+    @classmethod
+    def box(cls, lo, hi):
+        lo = np.broadcast_to(np.asarray(lo, float), 3)
+        hi = np.broadcast_to(np.asarray(hi, float), 3)
+        return cls(pos=np.array([lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], dtype=float))
+
+    @classmethod
+    def none(cls):
+        w = cls(pos=np.array([-1e30, 1e30] * 3))
+        w.mode[:] = ABSENT
+        return w
+
+    def servo(self, stress, walls=range(6)):
+        for w in walls:
+            self.mode[w] = SERVO
+            self.target[w] = stress
+
+    def fix(self, walls=range(6)):
+        for w in walls:
+            self.mode[w] = FIXED
+            self.vel[w] = 0.0
+
+    def copy(self):
+        return Walls(*(np.array(getattr(self, k)) for k in
+                       ("pos", "vel", "mode", "target", "force", "stiffness")))
+
+
+class System:
+    """Spheres in a box of walls with the paper's contact law.
+
+    Parameters
+    ----------
+    pos, rad : (N, 3) and (N,) arrays [m]
+    density : grain density [kg/m^3]
+    law : ContactLaw
+    walls : Walls (default: none)
+    damping : Cundall local damping coefficient (0 = none)
+    dt : time step [s]; default ``safety`` x the critical step of the current network
+         (or, with no contacts yet, of ``coordination`` contacts per sphere)
+    skin : Verlet skin [m] (default 0.1 x mean radius... see code)
+    max_overlap : an overlap deeper than this fraction of the smaller radius stops the run
+    """
+
+    def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
+                 dt=None, safety=0.7, coordination=12.0, skin=None, max_overlap=0.25,
+                 servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
+                 hist_pairs=None, pos0=None):
+        self.law = law if law is not None else ContactLaw()
+        pos = np.ascontiguousarray(pos, dtype=float)
+        rad = np.ascontiguousarray(rad, dtype=float)
+        n = len(rad)
+        if pos.shape != (n, 3):
+            raise ConfigError(f"positions must have shape (N, 3) with N = {n}, got {pos.shape}")
+        if n < 1:
+            raise ConfigError("a system needs at least one particle")
+        if np.any(rad <= 0) or not np.all(np.isfinite(rad)):
+            raise ConfigError("radius: every radius must be finite and > 0")
+        if not np.all(np.isfinite(pos)):
+            raise ConfigError("positions must be finite")
+        check_range("density", density, 0, None, lo_open=True)
+        check_range("damping", damping, 0, 1, hi_open=True)
+        check_range("safety", safety, 0, None, lo_open=True)
+        check_range("max_overlap", max_overlap, 0, 1, lo_open=True)
+        self.density = float(density)
+        self.damping = float(damping)
+        self.rolling = self.law.rolling
+        self.walls = walls if walls is not None else Walls.none()
+        self.pos = pos.copy()
+        self.rad = rad.copy()
+        self.vel = np.zeros((n, 3)) if vel is None else np.array(vel, dtype=float)
+        self.omg = np.zeros((n, 3)) if omg is None else np.array(omg, dtype=float)
+        mass = 4.0 / 3.0 * math.pi * self.density * rad ** 3
+        self.inv_m = 1.0 / mass
+        self.inv_i = 1.0 / (0.4 * mass * rad ** 2)
+        self.ids = np.arange(n, dtype=np.int64) if ids is None else np.array(ids, dtype=np.int64)
+        self.frc = np.zeros((n, 3))
+        self.trq = np.zeros((n, 3))
+        r_mean = float(rad.mean())
+        self.skin = 0.2 * r_mean if skin is None else check_range("skin", skin, 0, None,
+                                                                  lo_open=True)
+        self.max_overlap = float(max_overlap)
+        self.servo_gain = float(servo_gain)
+        self.servo_max_step = (1e-3 * float(rad.min()) if servo_max_step is None
+                               else float(servo_max_step))
+        self.steps = 0
+        self.time = 0.0
+        self.rebuilds = 0
+        self.info = np.zeros(3)
+        # empty list, then the first build
+        self.row = np.zeros(n + 1, dtype=np.int64)
+        self.pj = np.zeros(0, dtype=np.int64)
+        self.hist = np.zeros((0, NHIST))
+        # a restart passes the reference positions of the last build: rebuilding from them
+        # reproduces the same order and list, so the continued run is bit-identical
+        self.rebuild(reference=None if pos0 is None else np.array(pos0, dtype=float))
+        if hist_pairs is not None:
+            self.set_history(*hist_pairs)
+        self.safety = float(safety)
+        self.coordination = float(coordination)
+        if dt is None:
+            dt = self.safety * self.stable_time_step()
+        self.dt = check_range("dt", dt, 0, None, lo_open=True)
+        self.check_time_step()
+
+    # ------------------------------------------------------------------ time step
+    def stable_time_step(self):
+        """Critical step of the current network, or a priori if there is none yet."""
+        dt_net, _ = critical_time_step(self, margin=0.0)
+        dt_pri = a_priori_time_step(self.rad, self.density, self.law, self.coordination,
+                                    self.rolling)
+        if math.isfinite(dt_net):
+            return min(dt_net, dt_pri) if self.coordination_number_now() < 2 else dt_net
+        return dt_pri
+
+    def coordination_number_now(self):
+        from .diagnostics import coordination_number
+        return coordination_number(self)
+
+    def check_time_step(self):
+        """Refuse a time step above the critical step of the current contact network."""
+        dt_crit, binding = critical_time_step(self, margin=0.0)
+        if self.dt > dt_crit:
+            raise InstabilityError(
+                f"time step dt = {self.dt:.3e} s exceeds the critical step {dt_crit:.3e} s of "
+                f"the current contact network ({binding} limits it; with alpha_r = "
+                f"{self.law.alpha_r} the rolling spring is stiff). Lower dt, or use "
+                f"safety < 1 (dt = safety x critical).")
+        return dt_crit, binding
+
+    # ------------------------------------------------------------------ neighbour list
+    def rebuild(self, reference=None):
+        """Sort particles by cell, rebuild the half neighbour list, carry the history.
+
+        The list is built from ``reference`` positions (default: the current ones)."""
+        n = len(self.rad)
+        ref = self.pos if reference is None else reference
+        lo, size, ncell = cell_grid(ref, self.rad, self.skin, 8)
+        order, cell_start = cell_order(ref, lo, size, ncell)
+        new_index = np.empty(n, dtype=np.int64)
+        new_index[order] = np.arange(n)
+        for name in ("pos", "vel", "omg", "rad", "inv_m", "inv_i", "ids", "frc", "trq"):
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
+        ref = np.ascontiguousarray(ref[order])
+        row, pj = build_pairs(ref, self.rad, self.skin, lo, size, ncell, cell_start,
+                              np.arange(n, dtype=np.int64))
+        hist, carried, active = carry_history(self.row, self.pj, self.hist, new_index, row, pj)
+        if carried != active:
+            raise RuntimeError(f"neighbour rebuild lost {active - carried} active contacts "
+                               "(skin criterion violated)")
+        self.row, self.pj, self.hist = row, pj, hist
+        self.trow, self.tlist = transpose_pairs(row, pj, n)
+        self.out = np.zeros((len(pj), 6))
+        self.pos0 = ref.copy()
+        self.rebuilds += 1
+
+    def set_history(self, id_i, id_j, hist):
+        """Set the springs of contacts given by original ids (for restarts)."""
+        where = np.empty(len(self.ids), dtype=np.int64)
+        where[self.ids] = np.arange(len(self.ids))
+        a, b = where[np.asarray(id_i)], where[np.asarray(id_j)]
+        h = np.array(hist, dtype=float)
+        swap = a > b
+        a, b = np.where(swap, b, a), np.where(swap, a, b)
+        h[swap] *= -1.0
+        for p, q, hh in zip(a, b, h):
+            seg = self.pj[self.row[p]:self.row[p + 1]]
+            k = np.searchsorted(seg, q)
+            if k >= len(seg) or seg[k] != q:
+                raise ValueError(f"contact ({p}, {q}) is not in the neighbour list")
+            self.hist[self.row[p] + k] = hh
+
+    # ------------------------------------------------------------------ time loop
+    def params(self):
+        p = np.zeros(simulate.NPARAM)
+        p[simulate.P_DT] = self.dt
+        p[simulate.P_EC] = self.law.Ec
+        p[simulate.P_ALPHA_S] = self.law.alpha_s
+        p[simulate.P_ALPHA_R] = self.law.alpha_r
+        p[simulate.P_TAN_PHI] = self.law.tan_phi
+        p[simulate.P_ETA_R] = self.law.eta_r
+        p[simulate.P_DAMPING] = self.damping
+        p[simulate.P_SKIN] = self.skin
+        p[simulate.P_MAX_OVERLAP] = self.max_overlap
+        p[simulate.P_SERVO_GAIN] = self.servo_gain
+        p[simulate.P_SERVO_MAX_STEP] = self.servo_max_step
+        return p
+
+    def run(self, nsteps):
+        """Advance nsteps steps (compiled), rebuilding the neighbour list when needed."""
+        nsteps = int(nsteps)
+        params = self.params()
+        w = self.walls
+        done = 0
+        while done < nsteps:
+            status, k = simulate.advance(
+                nsteps - done, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
+                self.pos0, self.frc, self.trq, self.row, self.pj, self.hist, self.out,
+                self.trow, self.tlist, w.pos, w.vel, w.mode, w.target, w.force, w.stiffness,
+                params, self.rolling, self.info)
+            done += k
+            self.steps += k
+            self.time += k * self.dt
+            if status == simulate.REBUILD:
+                self.rebuild()
+            elif status == simulate.NONFINITE:
+                self._blow_up(f"non-finite position or spin of particle id "
+                              f"{self.ids[int(self.info[1])]}")
+            elif status == simulate.DEEP_OVERLAP:
+                self._blow_up(f"an overlap of {self.info[0]:.3f} x the smaller radius "
+                              f"(allowed: {self.max_overlap})")
+        return self
+
+    def _blow_up(self, what):
+        try:
+            dt_crit, binding = critical_time_step(self, margin=0.0)
+            crit = f"{dt_crit:.3e} s ({binding}-limited)"
+        except Exception:  # the state may be garbage
+            crit = "unknown (state not finite)"
+        vmax = float(np.nanmax(np.abs(self.vel))) if self.vel.size else 0.0
+        raise InstabilityError(
+            f"the run blew up at step {self.steps} (t = {self.time:.4e} s): {what}. "
+            f"dt = {self.dt:.3e} s, critical step of the current network {crit}, largest "
+            f"grain velocity {vmax:.3e} m/s, largest wall speed "
+            f"{float(np.max(np.abs(self.walls.vel))):.3e} m/s. Likely cause: the time step "
+            f"is too large (lower dt or the safety factor) or a wall/intruder moves too fast "
+            f"for the contact stiffness (lower the velocity).")
+
+    # ------------------------------------------------------------------ views
+    def by_id(self, name):
+        """A per-particle array in original id order."""
+        a = getattr(self, name)
+        out = np.empty_like(a)
+        out[self.ids] = a
+        return out
+
+    def state_sha256(self):
+        """SHA-256 of positions, velocities and spins (float64, id order)."""
+        h = hashlib.sha256()
+        for name in ("pos", "vel", "omg"):
+            h.update(np.ascontiguousarray(self.by_id(name), dtype=np.float64).tobytes())
+        return h.hexdigest()
+
+    @property
+    def n(self):
+        return len(self.rad)
+
+    def history_pairs(self):
+        """Active springs as (id_i, id_j, hist) for saving a restartable state."""
+        nz = np.any(self.hist != 0.0, axis=1)
+        pi = np.repeat(np.arange(self.n), np.diff(self.row))
+        return self.ids[pi[nz]], self.ids[self.pj[nz]], self.hist[nz].copy()

@@ -1,0 +1,118 @@
+"""Critical time step of the explicit integrator, translational and rotational.
+
+Linearised about a contact network, the packing is M q'' = -K q with q the translations u
+and rotations phi of every sphere.  Leapfrog is stable for dt < 2 / omega_max, and
+omega_max^2 = lambda_max(M^-1/2 K M^-1/2) is bounded by the block Gershgorin row sums of the
+mass-scaled stiffness matrix.  For one contact (normal n, lever arms a_i, a_j) the
+relative contact displacement is  u_j - u_i + a_i n x phi_i + a_j n x phi_j  and the
+rolling rotation  P (phi_j - phi_i),  P = 1 - n n.  The 3x3 blocks have norms
+
+    u-u: Kn       u-phi: a Ks       phi_i-phi_i: a_i^2 Ks + Kr    phi_i-phi_j: |a_i a_j Ks - Kr|
+
+so the row sums of particle i over its contacts c are
+
+    u_i:   sum_c Kn/m_i + Kn/sqrt(m_i m_j) + a_i Ks/sqrt(m_i I_i) + a_j Ks/sqrt(m_i I_j)
+    phi_i: sum_c (a_i^2 Ks + Kr)/I_i + a_i Ks/sqrt(I_i m_i) + a_i Ks/sqrt(I_i m_j)
+                 + |a_i a_j Ks - Kr|/sqrt(I_i I_j)
+
+(plus Kn_wall/m_i per wall contact).  dt_crit = 2 / sqrt(max row sum) is a guaranteed
+bound for the undamped linear system.  With alpha_r = 5 the rolling rows dominate: for equal
+spheres the rotational row is 8.45 Kn/m per contact against 2.95 Kn/m for translation.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .contact_law import stiffnesses, surface_normal_stiffness
+from .walls import ABSENT, wall_gap
+
+
+@njit(cache=True)
+def _contact_rows(r_i, r_j, a_i, a_j, mi, mj, ii, ij, kn, ks, kr):
+    row_u = kn / mi + kn / math.sqrt(mi * mj) + a_i * ks / math.sqrt(mi * ii) \
+        + a_j * ks / math.sqrt(mi * ij)
+    row_w = (a_i * a_i * ks + kr) / ii + a_i * ks / math.sqrt(ii * mi) \
+        + a_i * ks / math.sqrt(ii * mj) + abs(a_i * a_j * ks - kr) / math.sqrt(ii * ij)
+    return row_u, row_w
+
+
+@njit(cache=True)
+def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_r,
+                    shear, rolling, wall_pos, wall_mode):
+    """Row sums (translation, rotation) of every particle over pairs with gap < margin."""
+    n = pos.shape[0]
+    ru = np.zeros(n)
+    rw = np.zeros(n)
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d = 0.0
+            for a in range(3):
+                d += (pos[j, a] - pos[i, a]) ** 2
+            d = math.sqrt(d)
+            gap = d - rad[i] - rad[j]
+            if gap >= margin:
+                continue
+            delta = max(-gap, 0.0)
+            kn, ks, kr = stiffnesses(rad[i], rad[j], ec, alpha_s, alpha_r)
+            if not shear:
+                ks = 0.0
+            if not rolling:
+                kr = 0.0
+            a_i = rad[i] - 0.5 * delta
+            a_j = rad[j] - 0.5 * delta
+            mi = 1.0 / inv_m[i]
+            mj = 1.0 / inv_m[j]
+            ii = 1.0 / inv_i[i]
+            ij = 1.0 / inv_i[j]
+            u, w = _contact_rows(rad[i], rad[j], a_i, a_j, mi, mj, ii, ij, kn, ks, kr)
+            ru[i] += u
+            rw[i] += w
+            u, w = _contact_rows(rad[j], rad[i], a_j, a_i, mj, mi, ij, ii, kn, ks, kr)
+            ru[j] += u
+            rw[j] += w
+        for w in range(6):
+            if wall_mode[w] == ABSENT:
+                continue
+            if wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2) < margin:
+                ru[i] += surface_normal_stiffness(ec, rad[i]) * inv_m[i]
+    return ru, rw
+
+
+def critical_time_step(system, margin=0.0):
+    """(dt_crit, binding) for the current contact network of a System; binding names the
+    degree of freedom that limits it ('rotation' or 'translation')."""
+    law = system.law
+    ru, rw = gershgorin_rows(system.pos, system.rad, system.inv_m, system.inv_i, system.row,
+                             system.pj, margin, law.Ec, law.alpha_s, law.alpha_r,
+                             law.tan_phi > 0.0, system.rolling, system.walls.pos,
+                             system.walls.mode)
+    mu = ru.max() if ru.size else 0.0
+    mw = rw.max() if rw.size else 0.0
+    if max(mu, mw) <= 0.0:
+        return math.inf, "none"
+    binding = "rotation" if mw > mu else "translation"
+    return 2.0 / math.sqrt(max(mu, mw)), binding
+
+
+def a_priori_time_step(rad, density, law, coordination, rolling=True):
+    """dt_crit assuming every sphere has ``coordination`` contacts with the worst-case
+    partner (the smallest or the largest sphere), for scenes whose network is not yet built
+    (a loose cloud).  Same Gershgorin bound as critical_time_step."""
+    rad = np.asarray(rad, dtype=float)
+    rmin, rmax = float(rad.min()), float(rad.max())
+    worst = 0.0
+    for r_i in (rmin, rmax):
+        for r_j in (rmin, rmax):
+            m_i = 4.0 / 3.0 * math.pi * density * r_i ** 3
+            m_j = 4.0 / 3.0 * math.pi * density * r_j ** 3
+            kn = 2.0 * law.Ec * r_i * r_j / (r_i + r_j)
+            ks = law.alpha_s * kn if law.tan_phi > 0 else 0.0
+            kr = law.alpha_r * r_i * r_j * law.alpha_s * kn if (rolling and law.eta_r > 0) else 0.0
+            i_i = 0.4 * m_i * r_i ** 2
+            i_j = 0.4 * m_j * r_j ** 2
+            u, w = _contact_rows(r_i, r_j, r_i, r_j, m_i, m_j, i_i, i_j, kn, ks, kr)
+            worst = max(worst, u, w)
+    return 2.0 / math.sqrt(coordination * worst)

@@ -1,0 +1,37 @@
+"""Shared fixtures: small compacted packings, built once per test session."""
+
+import numpy as np
+import pytest
+
+from rootsweep.dem.system import ContactLaw, System, Walls
+from rootsweep.scenes.cloud import lattice_cloud, uniform_radii
+from rootsweep.scenes.compaction import equilibrate
+
+R50 = 0.5e-3  # median radius used by the tests [m]
+
+
+def compacted(n, seed, phi_c_deg=0.0, pressure=1e5, unbalanced_tol=0.05):
+    rng = np.random.default_rng(seed)
+    rad = uniform_radii(n, 2 * R50, 0.3, rng)
+    pos, side = lattice_cloud(rad, rng)
+    s = System(pos, rad, law=ContactLaw(phi_c_deg=phi_c_deg), walls=Walls.box(0.0, side))
+    equilibrate(s, pressure, unbalanced_tol=unbalanced_tol)
+    return s
+
+
+@pytest.fixture(scope="session")
+def dense_frictionless():
+    """About 600 grains compacted to 100 kPa without friction (positions, radii, walls)."""
+    s = compacted(600, seed=3)
+    return s.by_id("pos"), s.by_id("rad"), s.walls.pos.copy()
+
+
+@pytest.fixture(scope="session")
+def dense_frictional():
+    """About 1500 grains at 100 kPa with the Table I law (friction and rolling)."""
+    s = compacted(1500, seed=5)
+    s2 = System(s.by_id("pos"), s.by_id("rad"), law=ContactLaw(), walls=s.walls.copy())
+    equilibrate(s2, 1e5, unbalanced_tol=0.05)
+    i, j, h = s2.history_pairs()
+    return dict(pos=s2.by_id("pos"), rad=s2.by_id("rad"), walls=s2.walls.pos.copy(),
+                vel=s2.by_id("vel"), omg=s2.by_id("omg"), hist=(i, j, h))
