@@ -21,8 +21,12 @@ def compacted(n, seed, phi_c_deg=0.0, pressure=1e5, unbalanced_tol=0.05):
 
 @pytest.fixture(scope="session")
 def dense_frictionless():
-    """About 600 grains compacted to 100 kPa without friction (positions, radii, walls)."""
-    s = compacted(600, seed=3)
+    """600 grains compacted without friction to 1 MPa (positions, radii, walls).
+
+    Frictionless packings at 100 kPa are barely jammed (porosity ~0.42 in so small a box,
+    many rattlers) and can creep and "melt" when undamped; at 1 MPa the packing is a stable
+    jammed state, which the energy test needs."""
+    s = compacted(600, seed=3, pressure=1e6, unbalanced_tol=0.01)
     return s.by_id("pos"), s.by_id("rad"), s.walls.pos.copy()
 
 

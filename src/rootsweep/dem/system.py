@@ -124,7 +124,7 @@ class System:
     """
 
     def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
-                 dt=None, safety=0.7, coordination=12.0, skin=None, max_overlap=0.25,
+                 dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.25,
                  servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
                  hist_pairs=None, pos0=None):
         self.law = law if law is not None else ContactLaw()
@@ -199,14 +199,18 @@ class System:
         return coordination_number(self)
 
     def check_time_step(self):
-        """Refuse a time step above the critical step of the current contact network."""
+        """Refuse a time step above the critical step of the current contact network.
+
+        Called at construction, at the start of every run() and after every neighbour
+        rebuild: an unstable rotational mode would otherwise be bounded by the plastic caps
+        of the springs and run on silently as spurious spin."""
         dt_crit, binding = critical_time_step(self, margin=0.0)
         if self.dt > dt_crit:
             raise InstabilityError(
                 f"time step dt = {self.dt:.3e} s exceeds the critical step {dt_crit:.3e} s of "
-                f"the current contact network ({binding} limits it; with alpha_r = "
-                f"{self.law.alpha_r} the rolling spring is stiff). Lower dt, or use "
-                f"safety < 1 (dt = safety x critical).")
+                f"the current contact network at step {self.steps} ({binding} limits it; "
+                f"with alpha_r = {self.law.alpha_r} the rolling spring is stiff). Lower dt, "
+                f"or use safety < 1 (dt = safety x critical).")
         return dt_crit, binding
 
     # ------------------------------------------------------------------ neighbour list
@@ -227,8 +231,9 @@ class System:
                               np.arange(n, dtype=np.int64))
         hist, carried, active = carry_history(self.row, self.pj, self.hist, new_index, row, pj)
         if carried != active:
-            raise RuntimeError(f"neighbour rebuild lost {active - carried} active contacts "
-                               "(skin criterion violated)")
+            self._blow_up(f"{active - carried} touching pairs were missing from the rebuilt "
+                          f"neighbour list: grains moved more than the Verlet skin "
+                          f"({self.skin:.3e} m) within one step")
         self.row, self.pj, self.hist = row, pj, hist
         self.trow, self.tlist = transpose_pairs(row, pj, n)
         self.out = np.zeros((len(pj), 6))
@@ -270,6 +275,7 @@ class System:
     def run(self, nsteps):
         """Advance nsteps steps (compiled), rebuilding the neighbour list when needed."""
         nsteps = int(nsteps)
+        self.check_time_step()
         params = self.params()
         w = self.walls
         done = 0
@@ -284,6 +290,7 @@ class System:
             self.time += k * self.dt
             if status == simulate.REBUILD:
                 self.rebuild()
+                self.check_time_step()
             elif status == simulate.NONFINITE:
                 self._blow_up(f"non-finite position or spin of particle id "
                               f"{self.ids[int(self.info[1])]}")
