@@ -30,11 +30,13 @@ from .walls import ABSENT, wall_gap
 
 
 @njit(cache=True)
-def _contact_rows(r_i, r_j, a_i, a_j, mi, mj, ii, ij, kn, ks, kr):
-    row_u = kn / mi + kn / math.sqrt(mi * mj) + a_i * ks / math.sqrt(mi * ii) \
-        + a_j * ks / math.sqrt(mi * ij)
-    row_w = (a_i * a_i * ks + kr) / ii + a_i * ks / math.sqrt(ii * mi) \
-        + a_i * ks / math.sqrt(ii * mj) + abs(a_i * a_j * ks - kr) / math.sqrt(ii * ij)
+def _contact_rows(a_i, a_j, wi, wj, ui, uj, kn, ks, kr):
+    """Row sums of particle i for one contact, in inverse masses w = 1/m and inverse
+    inertias u = 1/I (zero for a held, kinematic grain: its rows and couplings vanish)."""
+    row_u = kn * wi + kn * math.sqrt(wi * wj) + a_i * ks * math.sqrt(wi * ui) \
+        + a_j * ks * math.sqrt(wi * uj)
+    row_w = (a_i * a_i * ks + kr) * ui + a_i * ks * math.sqrt(ui * wi) \
+        + a_i * ks * math.sqrt(ui * wj) + abs(a_i * a_j * ks - kr) * math.sqrt(ui * uj)
     return row_u, row_w
 
 
@@ -63,14 +65,10 @@ def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_
                 kr = 0.0
             a_i = rad[i] - 0.5 * delta
             a_j = rad[j] - 0.5 * delta
-            mi = 1.0 / inv_m[i]
-            mj = 1.0 / inv_m[j]
-            ii = 1.0 / inv_i[i]
-            ij = 1.0 / inv_i[j]
-            u, w = _contact_rows(rad[i], rad[j], a_i, a_j, mi, mj, ii, ij, kn, ks, kr)
+            u, w = _contact_rows(a_i, a_j, inv_m[i], inv_m[j], inv_i[i], inv_i[j], kn, ks, kr)
             ru[i] += u
             rw[i] += w
-            u, w = _contact_rows(rad[j], rad[i], a_j, a_i, mj, mi, ij, ii, kn, ks, kr)
+            u, w = _contact_rows(a_j, a_i, inv_m[j], inv_m[i], inv_i[j], inv_i[i], kn, ks, kr)
             ru[j] += u
             rw[j] += w
         for w in range(6):
@@ -113,6 +111,6 @@ def a_priori_time_step(rad, density, law, coordination, rolling=True):
             kr = law.alpha_r * r_i * r_j * law.alpha_s * kn if (rolling and law.eta_r > 0) else 0.0
             i_i = 0.4 * m_i * r_i ** 2
             i_j = 0.4 * m_j * r_j ** 2
-            u, w = _contact_rows(r_i, r_j, r_i, r_j, m_i, m_j, i_i, i_j, kn, ks, kr)
+            u, w = _contact_rows(r_i, r_j, 1 / m_i, 1 / m_j, 1 / i_i, 1 / i_j, kn, ks, kr)
             worst = max(worst, u, w)
     return 2.0 / math.sqrt(coordination * worst)

@@ -1,0 +1,79 @@
+"""Thread determinism and exact restarts."""
+
+import os
+import subprocess
+import sys
+
+import numba
+import numpy as np
+
+from rootsweep.dem.system import System, Walls
+
+SCRIPT = r"""
+import sys, numpy as np
+from rootsweep.dem.system import System, Walls
+z = np.load(sys.argv[1])
+rng = np.random.default_rng(0)
+s = System(z["pos"], z["rad"], walls=Walls(pos=z["walls"].copy()), vel=z["vel"],
+           hist_pairs=(z["hi"], z["hj"], z["hh"]), skin=5e-6)
+s.walls.servo(1e5)
+s.run(1000)
+import numba
+print(numba.get_num_threads(), s.rebuilds, s.state_sha256())
+"""
+
+
+def test_bit_identical_for_1_and_2_threads(dense_frictional, tmp_path):
+    """The same 1,000 steps (friction, rolling, servo walls, neighbour rebuilds) under
+    NUMBA_NUM_THREADS=1 and =2 in fresh processes give the same SHA-256 of the state."""
+    d = dense_frictional
+    rng = np.random.default_rng(1)
+    f = tmp_path / "state.npz"
+    np.savez(f, pos=d["pos"], rad=d["rad"], walls=d["walls"],
+             vel=rng.normal(scale=0.05, size=d["pos"].shape),
+             hi=d["hist"][0], hj=d["hist"][1], hh=d["hist"][2])
+    out = {}
+    for t in ("1", "2"):
+        env = dict(os.environ, NUMBA_NUM_THREADS=t)
+        r = subprocess.run([sys.executable, "-c", SCRIPT, str(f)], env=env, check=True,
+                           capture_output=True, text=True)
+        threads, rebuilds, sha = r.stdout.split()
+        assert threads == t
+        out[t] = (int(rebuilds), sha)
+    assert out["1"][0] > 1  # rebuilds happened inside the compared run
+    assert out["1"] == out["2"]
+
+
+def test_set_num_threads_in_process(dense_frictional):
+    d = dense_frictional
+    shas = []
+    for t in (1, numba.config.NUMBA_NUM_THREADS):
+        numba.set_num_threads(t)
+        s = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), hist_pairs=d["hist"],
+                   omg=np.full(d["pos"].shape, 50.0))
+        s.run(300)
+        shas.append(s.state_sha256())
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    assert shas[0] == shas[1]
+
+
+def test_restart_is_bit_identical(dense_frictional):
+    """Saving the state (internal order, reference positions of the last build, springs)
+    and continuing equals not stopping, bit for bit."""
+    d = dense_frictional
+    rng = np.random.default_rng(2)
+    v = rng.normal(scale=0.05, size=d["pos"].shape)
+    a = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), vel=v,
+               hist_pairs=d["hist"], skin=5e-6)
+    a.walls.servo(1e5)
+    a.run(400)
+    snap = dict(pos=a.pos.copy(), rad=a.rad.copy(), vel=a.vel.copy(), omg=a.omg.copy(),
+                ids=a.ids.copy(), pos0=a.pos0.copy(), walls=a.walls.copy(), dt=a.dt,
+                hist=a.history_pairs())
+    a.run(600)
+    b = System(snap["pos"], snap["rad"], walls=snap["walls"], vel=snap["vel"], omg=snap["omg"],
+               ids=snap["ids"], pos0=snap["pos0"], dt=snap["dt"], hist_pairs=snap["hist"],
+               skin=5e-6)
+    b.run(600)
+    assert a.rebuilds > 1 and b.rebuilds > 1
+    assert b.state_sha256() == a.state_sha256()
