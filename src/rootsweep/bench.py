@@ -18,7 +18,8 @@ import numpy as np
 BASE_MAX = 8000          # largest sample compacted directly
 PRESSURE = 1e5           # Pa
 D50 = 1e-3               # m
-SETTLE_STEPS = 1000      # servo steps after tiling
+SETTLE_CHUNK = 500       # servo steps between checks while a tiled packing settles
+SETTLE_MAX = 20000       # at most this many settling steps
 
 
 def cache_dir():
@@ -80,7 +81,7 @@ def compact_sample(n, seed, progress=None):
     return s2
 
 
-def tile(system, k, n_target, seed):
+def tile(system, k, n_target, seed, progress=None):
     """k^3 copies of a compacted sample side by side, trimmed to n_target grains."""
     from .dem.system import System, Walls
     w = system.walls.pos
@@ -112,8 +113,16 @@ def tile(system, k, n_target, seed):
     ok = keep[hi] & keep[hj]
     s = System(pos[keep], rad[keep], walls=Walls.box(0.0, size * k),
                hist_pairs=(new_id[hi[ok]], new_id[hj[ok]], hh[ok]))
+    # the tile faces were flat walls: let the servo close the interfaces and re-equilibrate
+    from .scenes.compaction import is_equilibrated
     s.walls.servo(PRESSURE)
-    s.run(SETTLE_STEPS)
+    while s.steps < SETTLE_MAX:
+        s.run(SETTLE_CHUNK)
+        ok, sig, ub = is_equilibrated(s, PRESSURE, stress_tol=0.02, unbalanced_tol=0.05)
+        if progress is not None:
+            progress(s, sig, ub)
+        if ok:
+            break
     return s
 
 
@@ -124,7 +133,7 @@ def bench_packing(n, seed=0, progress=None):
         return _load(path), True
     k = max(1, math.ceil((n / BASE_MAX) ** (1.0 / 3.0)))
     base = compact_sample(math.ceil(n / k ** 3), seed, progress)
-    s = base if k == 1 else tile(base, k, n, seed)
+    s = base if k == 1 else tile(base, k, n, seed, progress)
     if k == 1 and s.n != n:
         raise RuntimeError("internal: wrong particle count")
     _save(path, s)
@@ -148,7 +157,8 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None):
         "particles": int(system.n),
         "steps": int(steps),
         "dt": float(system.dt),
-        "contacts_per_particle": float(dg.coordination_number(system)),
+        "contacts_per_particle": float(dg.contacts_per_particle(system)),
+        "_coordination_grain_grain": float(dg.coordination_number(system)),
         "wall_s": float(wall),
         "particle_steps_per_s": float(system.n * steps / wall),
         "compile_s": float(compile_s),
@@ -176,7 +186,8 @@ def format_text(r):
         f"particles              {r['particles']}",
         f"steps                  {r['steps']}",
         f"dt                     {r['dt']:.4e} s",
-        f"contacts per particle  {r['contacts_per_particle']:.3f}",
+        f"contacts per particle  {r['contacts_per_particle']:.3f} (grain-grain only: "
+        f"{r['_coordination_grain_grain']:.3f})",
         f"wall time              {r['wall_s']:.3f} s",
         f"particle-steps / s     {r['particle_steps_per_s']:.4e}",
         f"JIT compile            {r['compile_s']:.2f} s ({r['_compile']})",

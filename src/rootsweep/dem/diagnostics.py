@@ -179,3 +179,12 @@ def coordination_number(system):
     """Mean number of contacts per particle (grain-grain contacts only)."""
     c = contact_table(system)
     return 2.0 * len(c["i"]) / len(system.rad)
+
+
+def contacts_per_particle(system):
+    """All contacts a grain has (grain-grain counted once per grain, plus grain-wall) per
+    grain: (2 C_gg + C_gw) / N."""
+    s = system
+    c = contact_table(s)
+    pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+    return (2.0 * len(c["i"]) + len(pi)) / s.n

@@ -1,0 +1,133 @@
+"""The paper's soil sample: a loose cloud in a cubic chamber, compacted isotropically.
+
+Protocol (as Yade users reach a target porosity, e.g. Yade's triaxial tutorial):
+1. servo all six walls to the confining pressure with the contact friction
+   ``compaction.friction_start_deg`` until the walls are at the target stress;
+2. while the porosity is above the target, multiply tan(phi) by ``compaction.friction_factor``
+   and keep compacting (grains slide more easily, the walls follow);
+3. restore the Table I friction and re-equilibrate: every wall within ``stress_tol`` of the
+   pressure and the unbalanced-force ratio below ``unbalanced_tol``.
+If the friction has fallen to zero and the porosity is still above target + tolerance, the
+target cannot be reached with this PSD and chamber: stop with an error saying what was reached.
+"""
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from ..dem import diagnostics as dg
+from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Walls
+from .cloud import lattice_cloud, psd_radii
+from .compaction import is_equilibrated
+
+
+def law_from(cfg_contact, phi_c_deg=None):
+    c = dict(cfg_contact)
+    if phi_c_deg is not None:
+        c["phi_c_deg"] = phi_c_deg
+    return ContactLaw(**c)
+
+
+def grain_count(smp):
+    """Number of grains that fill the chamber at the target porosity."""
+    rng = np.random.default_rng(smp["seed"])
+    probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
+    v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
+    return max(2, int(round((1.0 - smp["porosity"]) * smp["D_chamber"] ** 3 / v_mean)))
+
+
+def loose_cloud(smp):
+    """A non-overlapping cloud filling a box larger than the chamber."""
+    n = grain_count(smp)
+    rng = np.random.default_rng(smp["seed"])
+    rad = psd_radii(n, smp["psd"], smp["D50"], rng)
+    pos, side = lattice_cloud(rad, rng)
+    return pos, rad, side
+
+
+class Compaction:
+    """Runs the protocol; ``progress(system, stage, wall_stress, unbalanced)`` is called
+    every chunk."""
+
+    def __init__(self, smp, progress=None):
+        self.smp = smp
+        self.progress = progress
+        self.stages = []
+
+    def _chunk(self, s, stage):
+        s.run(self.smp["compaction"]["chunk"])
+        ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
+                                      self.smp["unbalanced_tol"])
+        if self.progress is not None:
+            self.progress(s, stage, sig, ub)
+        if s.steps > self.smp["compaction"]["max_steps"]:
+            raise InstabilityError(
+                f"compaction stage '{stage}' did not finish within compaction.max_steps = "
+                f"{self.smp['compaction']['max_steps']} steps: wall stresses "
+                f"{np.round(sig / 1e3, 2)} kPa, unbalanced force {ub:.3g}, porosity "
+                f"{dg.porosity(s):.4f}. Raise compaction.max_steps.")
+        return ok, sig, ub
+
+    def run(self):
+        smp = self.smp
+        t0 = time.perf_counter()
+        pos, rad, side = loose_cloud(smp)
+        p = smp["pressure"]
+        phi = smp["compaction"]["friction_start_deg"]
+        s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
+                   walls=Walls.box(0.0, side), damping=smp["damping"], safety=smp["safety"])
+        s.walls.servo(p)
+        # 1. compaction at the starting friction, to the target stress
+        while True:
+            ok, sig, ub = self._chunk(s, f"compaction at {phi:.2f} deg")
+            if np.all(np.abs(sig - p) <= smp["stress_tol"] * p) and ub < 10 * smp["unbalanced_tol"]:
+                break
+        self.stages.append(("compaction", phi, s.steps, dg.porosity(s)))
+        target = smp["porosity"]
+        if dg.porosity(s) < target - smp["porosity_tol"]:
+            raise ConfigError(
+                f"sample.porosity = {target}: compaction at the starting friction "
+                f"({phi} deg) already gives porosity {dg.porosity(s):.4f}, below the target. "
+                f"Raise sample.compaction.friction_start_deg (allowed [0, 90)).")
+        # 2. lower the friction while the porosity is above target
+        tan_phi = math.tan(math.radians(phi))
+        while dg.porosity(s) > target:
+            if tan_phi < 1e-3:
+                if tan_phi == 0.0:
+                    break
+                tan_phi = 0.0
+            else:
+                tan_phi *= smp["compaction"]["friction_factor"]
+            phi = math.degrees(math.atan(tan_phi))
+            s.law = dataclasses.replace(s.law, phi_c_deg=phi)
+            for _ in range(3):
+                self._chunk(s, f"friction lowered to {phi:.2f} deg")
+            self.stages.append(("lower friction", phi, s.steps, dg.porosity(s)))
+        if tan_phi == 0.0:
+            # frictionless: let it settle before judging the porosity
+            while not self._chunk(s, "frictionless")[0]:
+                pass
+        reached = dg.porosity(s)
+        if reached > target + smp["porosity_tol"]:
+            raise ConfigError(
+                f"sample.porosity = {target} cannot be reached with this PSD and chamber: "
+                f"frictionless compaction to {p / 1e3:g} kPa gives porosity {reached:.4f}. "
+                f"Raise sample.porosity (allowed range (0.26, 0.6)), widen the PSD or enlarge "
+                f"sample.D_chamber (walls loosen the packing near them).")
+        # 3. restore the contact friction and re-equilibrate
+        s.law = law_from(smp["contact"])
+        s.rolling = s.law.rolling
+        while not self._chunk(s, "friction restored")[0]:
+            pass
+        self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps, dg.porosity(s)))
+        self.wall_seconds = time.perf_counter() - t0
+        return s
+
+
+def compact(smp, progress=None):
+    """Compact a sample; returns (system, info)."""
+    c = Compaction(smp, progress)
+    s = c.run()
+    return s, {"wall_seconds": c.wall_seconds, "stages": c.stages}

@@ -1,0 +1,64 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: rootsweep configuration (profiles in config/). Lengths in m, stresses in Pa.
+type: object
+additionalProperties: false
+properties:
+  sample:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      D50: {type: number, exclusiveMinimum: 0, default: 0.001, description: median grain diameter}
+      D_chamber: {type: number, exclusiveMinimum: 0, default: 0.015, description: side of the cubic chamber}
+      psd:
+        type: object
+        additionalProperties: false
+        default: {kind: uniform, spread: 0.3}
+        properties:
+          kind: {type: string, enum: [uniform, table], default: uniform}
+          spread: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.3, description: "radii uniform in [1-spread, 1+spread] x D50/2"}
+          diameters: {type: array, items: {type: number, exclusiveMinimum: 0}}
+          passing: {type: array, items: {type: number, minimum: 0, maximum: 1}}
+      density: {type: number, exclusiveMinimum: 0, default: 2650.0}
+      porosity: {type: number, exclusiveMinimum: 0.26, exclusiveMaximum: 0.6, default: 0.39}
+      porosity_tol: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 0.01}
+      pressure: {type: number, exclusiveMinimum: 0, default: 100000.0}
+      stress_tol: {type: number, exclusiveMinimum: 0, maximum: 0.2, default: 0.01}
+      unbalanced_tol: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
+      seed: {type: integer, minimum: 0, default: 0}
+      damping: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2}
+      safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      contact:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          Ec: {type: number, exclusiveMinimum: 0, default: 500000000.0}
+          alpha_s: {type: number, minimum: 0, default: 0.3}
+          alpha_r: {type: number, minimum: 0, default: 5.0}
+          phi_c_deg: {type: number, minimum: 0, exclusiveMaximum: 90, default: 19.0}
+          eta_r: {type: number, minimum: 0, default: 0.55}
+      compaction:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          friction_start_deg: {type: number, minimum: 0, exclusiveMaximum: 90, default: 19.0, description: contact friction of the first compaction stage}
+          friction_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.7, description: tan(phi) is multiplied by this while the porosity is above target}
+          chunk: {type: integer, minimum: 10, default: 1000, description: steps between checks}
+          max_steps: {type: integer, minimum: 1000, default: 3000000}
+      triaxial:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.001, description: "sets the axial strain rate: I = rate D50 sqrt(rho / sigma3)"}
+          max_axial_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.12}
+          record_every: {type: integer, minimum: 1, default: 500}
+  bench:
+    type: object
+    additionalProperties: false
+    properties:
+      particles: {type: array, items: {type: integer, minimum: 2}}
+      steps: {type: integer, minimum: 1}
+      threads: {type: integer, minimum: 1}

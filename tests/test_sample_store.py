@@ -1,0 +1,116 @@
+"""The soil sample: compaction to 100 kPa at porosity 0.39, stresses, store, bad input."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from rootsweep import config as cfgmod
+from rootsweep import packing, store
+from rootsweep.dem import diagnostics as dg
+from rootsweep.dem.system import ConfigError
+from rootsweep.scenes.sample import compact, grain_count
+
+D_SMALL = 0.0123  # m: about 2,000 grains of D50 = 1 mm at porosity 0.39
+
+
+@pytest.fixture(scope="session")
+def small_sample():
+    cfg = cfgmod.validate({"sample": {"D_chamber": D_SMALL}})
+    s, info = compact(cfg["sample"])
+    return cfg, s, info
+
+
+def test_small_sample_reaches_the_targets(small_sample):
+    cfg, s, info = small_sample
+    smp = cfg["sample"]
+    assert 1800 <= s.n <= 2200
+    sig = dg.wall_stresses(s)
+    assert np.all(np.abs(sig - 1e5) <= 0.01 * 1e5)
+    assert dg.porosity(s) == pytest.approx(0.39, abs=0.01)
+    assert dg.unbalanced_force_ratio(s) < 0.01
+    assert s.law.phi_c_deg == smp["contact"]["phi_c_deg"]  # friction restored
+
+
+def test_wall_stress_equals_love_weber(small_sample):
+    _, s, _ = small_sample
+    lw = dg.love_weber_stress(s)
+    walls = dg.wall_stresses(s)
+    for a in range(3):
+        assert lw[a, a] == pytest.approx(0.5 * (walls[2 * a] + walls[2 * a + 1]), rel=0.03)
+    off = np.abs(lw - np.diag(np.diag(lw))).max()
+    assert off < 0.03 * np.trace(lw) / 3
+
+
+def test_store_roundtrip_units_provenance(small_sample, tmp_path):
+    cfg, s, info = small_sample
+    attrs = store.provenance(cfg, 2, info["wall_seconds"], s.steps, s.n)
+    ds = packing.to_dataset(s, attrs)
+    path = store.write(ds, tmp_path / "packings" / "p.h5")
+    with xr.open_dataset(path, engine="h5netcdf") as d:
+        for name in ("position", "radius", "velocity", "angular_velocity", "contact_i",
+                     "contact_j", "normal_force", "shear_force", "rolling_moment",
+                     "wall_position", "wall_stress"):
+            assert name in d and "units" in d[name].attrs
+        assert set(d.dims) >= {"particle", "contact", "xyz", "wall"}
+        for a in ("porosity", "mean_stress", "coordination_number", "unbalanced_force_ratio",
+                  "steps", "dt", "wall_seconds", "particles", "config", "rootsweep_version",
+                  "git_commit", "numba_version", "threads", "created"):
+            assert a in d.attrs, a
+        assert json.loads(d.attrs["config"])["sample"]["D_chamber"] == D_SMALL
+        assert d.attrs["porosity"] == pytest.approx(dg.porosity(s))
+        assert d["position"].attrs["units"] == "m"
+        np.testing.assert_array_equal(d["radius"].values, s.by_id("rad"))
+    assert not list((tmp_path / "packings").glob("*.tmp"))
+
+
+def test_save_load_continue_is_bit_identical(small_sample, tmp_path):
+    cfg, s0, _ = small_sample
+    a = packing.from_dataset(packing.to_dataset(s0))  # an independent copy
+    rng = np.random.default_rng(0)
+    a.vel += rng.normal(scale=0.02, size=a.vel.shape)
+    a.run(300)
+    path = store.write(packing.to_dataset(a), tmp_path / "mid.h5")
+    a.run(700)
+    b = packing.from_dataset(store.read(path))
+    assert b.steps == a.steps - 700
+    b.run(700)
+    assert b.state_sha256() == a.state_sha256()
+
+
+def test_failed_write_leaves_no_file(tmp_path):
+    ds = xr.Dataset({"x": ("n", [1.0, 2.0])})  # no units: refused before writing
+    with pytest.raises(ValueError, match="units"):
+        store.write(ds, tmp_path / "bad.h5")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("sample,key", [
+    ({"porosity": 0.2}, "sample.porosity"),
+    ({"porosity": 0.65}, "sample.porosity"),
+    ({"pressure": -1e5}, "sample.pressure"),
+    ({"D_chamber": 0.002}, "sample.D_chamber"),
+    ({"psd": {"kind": "table", "diameters": [0.0005, 0.001, 0.002],
+              "passing": [0.0, 0.2, 1.0]}}, "sample.psd"),
+    ({"psd": {"kind": "sieve"}}, "sample.psd.kind"),
+    ({"contact": {"phi_c_deg": 95}}, "sample.contact.phi_c_deg"),
+    ({"colour": "red"}, "sample"),
+])
+def test_bad_input_fails_before_compute_naming_the_key(sample, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        cfgmod.validate({"sample": sample})
+
+
+def test_unreachable_porosity_reports_what_was_reached():
+    cfg = cfgmod.validate({"sample": {"D_chamber": 0.006, "porosity": 0.3}})
+    with pytest.raises(ConfigError, match=r"cannot be reached.*gives porosity 0\.\d+"):
+        compact(cfg["sample"])
+
+
+def test_grain_count_fills_the_chamber():
+    cfg = cfgmod.validate({"sample": {"D_chamber": 0.02}})
+    n = grain_count(cfg["sample"])
+    v_grain = 4 / 3 * math.pi * (0.5e-3) ** 3 * (1 + 0.3 ** 2)  # <R^3> for uniform radii
+    assert n == pytest.approx(0.61 * 0.02 ** 3 / v_grain, rel=0.01)
