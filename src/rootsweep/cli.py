@@ -61,6 +61,7 @@ def _compact(args):
     attrs["porosity_target"] = smp["porosity"]
     attrs["pressure_target"] = smp["pressure"]
     attrs["D50"] = smp["D50"]
+    attrs["D_chamber"] = smp["D_chamber"]
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
     print(f"{args.out}: {s.n} grains, porosity {ds.attrs['porosity']:.4f}, wall stresses "
@@ -120,6 +121,95 @@ def _triaxial(args):
     return 0
 
 
+def _penetrate(args):
+    import json
+
+    import numba
+    import numpy as np
+    import xarray as xr
+    from . import config as cfgmod
+    from . import packing, store
+    from .dem.system import ConfigError, check_range
+    from .scenes.penetration import penetrate
+    src = store.read(args.packing)
+    cfg = cfgmod.validate(json.loads(src.attrs["config"]))
+    pen = cfg["penetration"]
+    if args.mode is not None:
+        pen["mode"] = args.mode
+    if args.velocity is not None:
+        pen["velocity"] = check_range("--velocity", args.velocity, 0, 100, lo_open=True)
+    if args.depth_fraction is not None:
+        pen["depth_fraction"] = check_range("--depth-fraction", args.depth_fraction, 0, 1,
+                                            lo_open=True, hi_open=True)
+    check_range("--ratio", args.ratio, 0, None, lo_open=True)
+    cfgmod.validate(cfg)
+    it = cfg["sample"].get("intruder")
+    if not it:
+        raise ConfigError(f"{args.packing} was compacted without an intruder: set "
+                          "sample.intruder.ratio and compact again")
+    if abs(it["ratio"] - args.ratio) > 1e-9 * args.ratio:
+        raise ConfigError(f"--ratio {args.ratio} differs from the packing's intruder "
+                          f"(sample.intruder.ratio = {it['ratio']})")
+    s = packing.from_dataset(src)
+    d50 = float(src.attrs["D50"])
+    z_tip = float(s.intr[3])
+    depth = pen["depth_fraction"] * (z_tip - s.walls.pos[4])
+    bar = _progress_bar(f"{pen['mode']} ratio {args.ratio:g}")
+
+    def progress(sy, rec, total, done):
+        bar.total = total
+        bar.update(done - bar.n)
+        bar.set_postfix_str(f"depth {rec['depth'][-1] * 1e3:.2f} mm; tip force "
+                            f"{rec['tip_force'][-1]:.3g} N; shaft {rec['shaft_force'][-1]:.3g} N")
+
+    r = penetrate(s, d50, pen["mode"], pen["velocity"], depth, pen["record_every"],
+                  pen["walls"], float(src.attrs["pressure_target"]), progress)
+    bar.close()
+    rec = r["records"]
+    nt = len(rec["time"])
+    ds = xr.Dataset({
+        "depth": ("time", rec["depth"], {"units": "m"}),
+        "tip_force": ("time", rec["tip_force"], {"units": "N", "long_name":
+                      "axial force of the grains on the tip, mean over the record interval"}),
+        "shaft_force": ("time", rec["shaft_force"], {"units": "N"}),
+        "pressure": ("time", r["pressure"], {"units": "Pa", "long_name":
+                     "growth: tip force / area; push: (tip + shaft) / area"}),
+        "tip_pressure": ("time", r["tip_pressure"], {"units": "Pa"}),
+        "total_pressure": ("time", r["total_pressure"], {"units": "Pa"}),
+        "tip_contacts": ("time", rec["tip_contacts"], {"units": "1"}),
+        "shaft_contacts": ("time", rec["shaft_contacts"], {"units": "1"}),
+        "kinetic_energy": ("time", rec["kinetic_energy"], {"units": "J"}),
+        "max_overlap": ("time", rec["max_overlap"], {"units": "1",
+                        "long_name": "largest overlap / smaller radius in the last step"}),
+        "wall_stress": (("time", "wall"), rec["wall_stress"], {"units": "Pa"}),
+        "tip_contact_force": ("contact", r["tip_contact_force"], {"units": "N"}),
+        "tip_contact_record": ("contact", r["tip_contact_record"], {"units": "1",
+                               "long_name": "index along time of the record"}),
+    }, coords={"time": ("time", rec["time"], {"units": "s"}),
+               "wall": ("wall", list(src["wall"].values), {"units": "1"})})
+    ds.attrs.update(store.provenance(cfg, numba.get_num_threads(), r["wall_seconds"],
+                                     r["steps"], s.n))
+    ds.attrs.update(
+        mode=pen["mode"], ratio=float(args.ratio), D_root=r["d_root"], D50=d50,
+        D_chamber=float(src.attrs.get("D_chamber", s.walls.pos[1] - s.walls.pos[0])),
+        velocity=pen["velocity"], representation=pen["representation"], particles=s.n,
+        steady_start_depth=r["steady_start_depth"],
+        steady_mean_pressure=r["steady_mean_pressure"],
+        steady_sem_pressure=r["steady_sem_pressure"], steady_mean_force=r["steady_mean_force"],
+        steady_sem_force=r["steady_sem_force"],
+        mean_tip_contact_force=r["mean_tip_contact_force"],
+        particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
+        dt=s.dt, walls=pen["walls"], packing=str(args.packing), records=nt)
+    store.write(ds, args.out)
+    print(f"{args.out}: {pen['mode']} at D_root/D50 = {args.ratio:g}: steady pressure "
+          f"{r['steady_mean_pressure'] / 1e6:.4g} +/- {r['steady_sem_pressure'] / 1e6:.2g} MPa, "
+          f"force {r['steady_mean_force']:.4g} +/- {r['steady_sem_force']:.2g} N (steady from "
+          f"depth {r['steady_start_depth'] * 1e3:.2f} mm); {r['steps']} steps, "
+          f"{r['wall_seconds']:.1f} s, {r['particle_steps_per_s']:.3g} particle-steps/s, "
+          f"inertial number {r['inertial_number']:.2g}")
+    return 0
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="rootsweep", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -141,6 +231,14 @@ def build_parser():
     t.add_argument("--inertial-number", type=float, default=None)
     t.add_argument("--max-strain", type=float, default=None)
     t.set_defaults(func=_triaxial)
+    q = sub.add_parser("penetrate", help="drive the intruder into a packing (growth or push)")
+    q.add_argument("--packing", required=True, help="packing compacted around the intruder")
+    q.add_argument("--mode", choices=["growth", "push"], default=None)
+    q.add_argument("--ratio", type=float, required=True, help="D_root / D50")
+    q.add_argument("--velocity", type=float, default=None, help="tip velocity [m/s]")
+    q.add_argument("--depth-fraction", type=float, default=None)
+    q.add_argument("--out", required=True)
+    q.set_defaults(func=_penetrate)
     return p
 
 

@@ -60,6 +60,11 @@ def to_dataset(system, attrs=None):
         "wall_stress": _var(("wall",), sig_walls, "Pa", "normal stress, compression > 0"),
         "stress_love_weber": _var(("xyz", "xyz2"), lw, "Pa",
                                   "Love-Weber average stress, compression > 0"),
+        "intruder_spring": _var(("particle", "spring6"), s.by_id("ihist"), "N",
+                                "grain-intruder springs: shear force (N), rolling moment (N m)"),
+        "intruder": _var(("intruder_param",), s.intr, "1",
+                         "active, axis x, axis y, z_tip, R, tan(alpha), zeta_top, v_tip, "
+                         "v_shaft (SI)"),
     }
     ds = xr.Dataset(data, coords={
         "xyz": ("xyz", XYZ, {"units": "1"}), "xyz2": ("xyz2", XYZ, {"units": "1"}),
@@ -104,6 +109,8 @@ def from_dataset(ds, law=None, **overrides):
                   mode=np.array(ds["wall_mode"].values, dtype=np.int64),
                   target=np.array(ds["wall_target"].values, dtype=float))
     kw = dict(density=float(ds.attrs["density"]), law=law, walls=walls,
+              intruder=np.array(ds["intruder"].values, dtype=float),
+              intruder_hist=internal("intruder_spring"),
               damping=float(ds.attrs["damping"]), dt=float(ds.attrs["dt"]),
               skin=float(ds.attrs["skin"]), max_overlap=float(ds.attrs["max_overlap"]),
               servo_gain=float(ds.attrs["servo_gain"]),

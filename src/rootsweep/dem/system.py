@@ -13,6 +13,7 @@ import numpy as np
 from . import simulate
 from .cell_list import build_pairs, cell_grid, cell_order, transpose_pairs
 from .history import NHIST, carry_history
+from .intruder import NACC, no_intruder
 from .timestep import a_priori_time_step, critical_time_step
 from .walls import ABSENT, FIXED, SERVO
 
@@ -126,7 +127,7 @@ class System:
     def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
                  dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.25,
                  servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
-                 hist_pairs=None, pos0=None):
+                 hist_pairs=None, pos0=None, intruder=None, intruder_hist=None):
         self.law = law if law is not None else ContactLaw()
         pos = np.ascontiguousarray(pos, dtype=float)
         rad = np.ascontiguousarray(rad, dtype=float)
@@ -157,6 +158,10 @@ class System:
         self.ids = np.arange(n, dtype=np.int64) if ids is None else np.array(ids, dtype=np.int64)
         self.frc = np.zeros((n, 3))
         self.trq = np.zeros((n, 3))
+        self.intr = no_intruder() if intruder is None else np.array(intruder, dtype=float)
+        self.ihist = np.zeros((n, NHIST)) if intruder_hist is None else \
+            np.array(intruder_hist, dtype=float)
+        self.acc = np.zeros(NACC + 1)
         r_mean = float(rad.mean())
         self.skin = 0.2 * r_mean if skin is None else check_range("skin", skin, 0, None,
                                                                   lo_open=True)
@@ -224,7 +229,7 @@ class System:
         order, cell_start = cell_order(ref, lo, size, ncell)
         new_index = np.empty(n, dtype=np.int64)
         new_index[order] = np.arange(n)
-        for name in ("pos", "vel", "omg", "rad", "inv_m", "inv_i", "ids", "frc", "trq"):
+        for name in ("pos", "vel", "omg", "rad", "inv_m", "inv_i", "ids", "frc", "trq", "ihist"):
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
         ref = np.ascontiguousarray(ref[order])
         row, pj = build_pairs(ref, self.rad, self.skin, lo, size, ncell, cell_start,
@@ -284,7 +289,7 @@ class System:
                 nsteps - done, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
                 self.pos0, self.frc, self.trq, self.row, self.pj, self.hist, self.out,
                 self.trow, self.tlist, w.pos, w.vel, w.mode, w.target, w.force, w.stiffness,
-                params, self.rolling, self.info)
+                params, self.rolling, self.info, self.intr, self.ihist, self.acc)
             done += k
             self.steps += k
             self.time += k * self.dt

@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from .contact_law import stiffnesses, surface_normal_stiffness
+from .intruder import I_ACTIVE, intruder_gap
 from .walls import ABSENT, wall_gap
 
 
@@ -42,7 +43,7 @@ def _contact_rows(a_i, a_j, wi, wj, ui, uj, kn, ks, kr):
 
 @njit(cache=True)
 def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_r,
-                    shear, rolling, wall_pos, wall_mode):
+                    shear, rolling, wall_pos, wall_mode, intr):
     """Row sums (translation, rotation) of every particle over pairs with gap < margin."""
     n = pos.shape[0]
     ru = np.zeros(n)
@@ -76,6 +77,17 @@ def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_
                 continue
             if wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2) < margin:
                 ru[i] += surface_normal_stiffness(ec, rad[i]) * inv_m[i]
+        if intr[I_ACTIVE] != 0.0:
+            gap = intruder_gap(pos[i, 0], pos[i, 1], pos[i, 2], rad[i], intr)[0]
+            if gap < margin:
+                # a rigid frictional surface: the grain's own rows only (the body is held)
+                kn = surface_normal_stiffness(ec, rad[i])
+                ks = alpha_s * kn if shear else 0.0
+                kr = alpha_r * rad[i] * rad[i] * ks if rolling else 0.0
+                a = rad[i] - 0.5 * max(-gap, 0.0)
+                u, w = _contact_rows(a, 0.0, inv_m[i], 0.0, inv_i[i], 0.0, kn, ks, kr)
+                ru[i] += u
+                rw[i] += w
     return ru, rw
 
 
@@ -86,7 +98,7 @@ def critical_time_step(system, margin=0.0):
     ru, rw = gershgorin_rows(system.pos, system.rad, system.inv_m, system.inv_i, system.row,
                              system.pj, margin, law.Ec, law.alpha_s, law.alpha_r,
                              law.tan_phi > 0.0, system.rolling, system.walls.pos,
-                             system.walls.mode)
+                             system.walls.mode, system.intr)
     mu = ru.max() if ru.size else 0.0
     mw = rw.max() if rw.size else 0.0
     if max(mu, mw) <= 0.0:

@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 from ..dem import diagnostics as dg
+from ..dem.intruder import intruder_gap, make_intruder
 from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Walls
 from .cloud import lattice_cloud, psd_radii
 from .compaction import is_equilibrated
@@ -30,21 +31,52 @@ def law_from(cfg_contact, phi_c_deg=None):
     return ContactLaw(**c)
 
 
+def intruder_volume(smp):
+    """Volume of the intruder inside the chamber (tip at the centre, shaft to the top)."""
+    it = smp.get("intruder")
+    if not it:
+        return 0.0
+    r = 0.5 * it["ratio"] * smp["D50"]
+    h = r / math.tan(math.radians(it["half_angle_deg"]))
+    length = 0.5 * smp["D_chamber"]
+    if h >= length:
+        return math.pi * (length * math.tan(math.radians(it["half_angle_deg"]))) ** 2 * length / 3
+    return math.pi * r * r * (h / 3.0 + (length - h))
+
+
 def grain_count(smp):
-    """Number of grains that fill the chamber at the target porosity."""
+    """Number of grains that fill the chamber (less the intruder) at the target porosity."""
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
     v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
-    return max(2, int(round((1.0 - smp["porosity"]) * smp["D_chamber"] ** 3 / v_mean)))
+    v_free = smp["D_chamber"] ** 3 - intruder_volume(smp)
+    return max(2, int(round((1.0 - smp["porosity"]) * v_free / v_mean)))
+
+
+def intruder_params(smp, centre):
+    """Intruder vector for the sample's intruder, tip at `centre`, at rest."""
+    it = smp["intruder"]
+    return make_intruder(centre[:2], centre[2], it["ratio"] * smp["D50"],
+                         it["half_angle_deg"], centre[2] + 1e3 * smp["D_chamber"])
 
 
 def loose_cloud(smp):
-    """A non-overlapping cloud filling a box larger than the chamber."""
+    """A non-overlapping cloud filling a box larger than the chamber; with an intruder,
+    the grains that would overlap it are left out (it sits at the centre of the box)."""
     n = grain_count(smp)
     rng = np.random.default_rng(smp["seed"])
     rad = psd_radii(n, smp["psd"], smp["D50"], rng)
-    pos, side = lattice_cloud(rad, rng)
-    return pos, rad, side
+    intr = None
+    if smp.get("intruder"):
+        # enlarge the cloud by the intruder's share, then cut the intruder out of it
+        pos, side = lattice_cloud(rad, rng)
+        intr = intruder_params(smp, np.full(3, 0.5 * side))
+        free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
+                         for p, r in zip(pos, rad)])
+        pos, rad = pos[free], rad[free]
+    else:
+        pos, side = lattice_cloud(rad, rng)
+    return pos, rad, side, intr
 
 
 class Compaction:
@@ -73,11 +105,12 @@ class Compaction:
     def run(self):
         smp = self.smp
         t0 = time.perf_counter()
-        pos, rad, side = loose_cloud(smp)
+        pos, rad, side, intr = loose_cloud(smp)
         p = smp["pressure"]
         phi = smp["compaction"]["friction_start_deg"]
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
-                   walls=Walls.box(0.0, side), damping=smp["damping"], safety=smp["safety"])
+                   walls=Walls.box(0.0, side), damping=smp["damping"], safety=smp["safety"],
+                   intruder=intr)
         s.walls.servo(p)
         # 1. compaction at the starting friction, to the target stress
         while True:

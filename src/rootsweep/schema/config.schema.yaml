@@ -47,6 +47,15 @@ properties:
           friction_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.7, description: tan(phi) is multiplied by this while the porosity is above target}
           chunk: {type: integer, minimum: 10, default: 1000, description: steps between checks}
           max_steps: {type: integer, minimum: 1000, default: 3000000}
+      intruder:
+        description: "compact the sample around the intruder (tip at the centre, shaft up through the top wall)"
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        properties:
+          ratio: {type: number, exclusiveMinimum: 0, description: D_root / D50}
+          half_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0, description: "half the aperture, the paper's aperture being 60 deg"}
+        required: [ratio]
       triaxial:
         type: object
         additionalProperties: false
@@ -55,6 +64,17 @@ properties:
           inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.001, description: "sets the axial strain rate: I = rate D50 sqrt(rho / sigma3)"}
           max_axial_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.12}
           record_every: {type: integer, minimum: 1, default: 500}
+  penetration:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      mode: {type: string, enum: [growth, push], default: growth}
+      velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "tip velocity in m/s"}
+      representation: {type: string, enum: [analytic], default: analytic, description: "the analytic cone + cylinder"}
+      depth_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "penetration depth as a fraction of the distance from the start (chamber centre) to the bottom wall"}
+      record_every: {type: integer, minimum: 1, default: 200}
+      walls: {type: string, enum: [fixed, servo], default: fixed}
   bench:
     type: object
     additionalProperties: false

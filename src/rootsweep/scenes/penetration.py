@@ -1,0 +1,120 @@
+"""Penetration of the intruder: growth from the tip versus pushing from the top.
+
+Kinematics (Figs. 2, 4): the tip (cone, apex and rim) advances at the set velocity in both
+modes. Growth: the shaft's surface is at rest, so grains do not slide along it; the shaft
+lengthens behind the tip. Push: the whole body moves, shaft included, so grains rub along
+the shaft with kinetic friction. The axial force is the z-component of the grains' reaction
+on the tip (and on the shaft), positive when it resists the downward motion.
+
+Measured every ``record_every`` steps: depth, tip and shaft axial force (averaged over the
+interval of steps), tip and shaft contact counts (interval means), the tip contact normal
+forces at the record instant, wall stresses, kinetic energy. Growth pressure = tip force /
+(pi D_root^2 / 4); push pressure = (tip + shaft) / same area.
+"""
+
+import math
+import time
+
+import numpy as np
+
+from ..analysis.steady_state import steady_mean
+from ..dem import diagnostics as dg
+from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_R, I_VSHAFT,
+                            I_VTIP, I_ZTIP, NACC, intruder_contacts)
+from ..dem.system import ConfigError
+from ..dem.walls import FIXED
+
+
+def tip_contact_forces(system):
+    """Normal force magnitudes of the grains touching the tip now (from the geometry)."""
+    s = system
+    _, on_tip, fn = intruder_contacts(s.pos, s.rad, s.intr, s.law.Ec)
+    return fn[on_tip]
+
+
+def inertial_number(velocity, d_root, d50, density, pressure):
+    """I = gamma_dot d sqrt(rho / p), with the shear rate gamma_dot = v / D_root at the tip."""
+    return velocity / d_root * d50 * math.sqrt(density / pressure)
+
+
+def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
+              walls="fixed", pressure=1e5, progress=None):
+    """Drive the intruder of a System (compacted around it) down by `depth`.
+
+    Returns a dict of time series and summary numbers."""
+    s = system
+    if s.intr[I_ACTIVE] == 0.0:
+        raise ConfigError("the packing has no intruder: compact it with sample.intruder set")
+    if mode not in ("growth", "push"):
+        raise ConfigError(f"penetration.mode = {mode!r}: allowed 'growth' or 'push'")
+    if not (velocity > 0):
+        raise ConfigError(f"penetration.velocity = {velocity}: must be > 0 m/s")
+    d_root = 2.0 * s.intr[I_R]
+    z0 = float(s.intr[I_ZTIP])
+    wp = s.walls.pos
+    if not (wp[0] < s.intr[1] < wp[1] and wp[2] < s.intr[2] < wp[3] and wp[4] < z0 < wp[5]):
+        raise ConfigError("the intruder tip lies outside the chamber")
+    if depth is None:
+        raise ConfigError("penetration depth not given")
+    if not (0.0 < depth < z0 - wp[4]):
+        raise ConfigError(f"penetration depth = {depth:.4g} m must lie in (0, "
+                          f"{z0 - wp[4]:.4g}) m, the distance from the tip to the bottom wall")
+    s.intr[I_VTIP] = -velocity
+    s.intr[I_VSHAFT] = 0.0 if mode == "growth" else -velocity
+    if walls == "fixed":
+        s.walls.fix()
+    elif walls == "servo":
+        s.walls.servo(pressure)
+    else:
+        raise ConfigError(f"penetration.walls = {walls!r}: allowed 'fixed' or 'servo'")
+    s.walls.mode[:] = np.where(s.walls.mode == 1, 1, FIXED)
+    area = math.pi * d_root ** 2 / 4.0
+    nsteps_total = int(math.ceil(depth / (velocity * s.dt)))
+    rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
+                           "shaft_contacts", "kinetic_energy", "max_overlap")}
+    rec["wall_stress"] = []
+    tip_forces, tip_time = [], []
+    t0 = time.perf_counter()
+    steps0 = s.steps
+    done = 0
+    while done < nsteps_total:
+        k = min(record_every, nsteps_total - done)
+        s.acc[:] = 0.0
+        s.run(k)
+        done += k
+        nacc = s.acc[NACC]
+        rec["time"].append(s.steps * s.dt)
+        rec["depth"].append(z0 - s.intr[I_ZTIP])
+        rec["tip_force"].append(s.acc[A_TIP_FX + 2] / nacc)
+        rec["shaft_force"].append(s.acc[A_SHAFT_FX + 2] / nacc)
+        rec["tip_contacts"].append(s.acc[A_NTIP] / nacc)
+        rec["shaft_contacts"].append(s.acc[A_NSHAFT] / nacc)
+        rec["kinetic_energy"].append(dg.kinetic_energy(s))
+        rec["max_overlap"].append(float(s.info[0]))
+        rec["wall_stress"].append(dg.wall_stresses(s).copy())
+        f = tip_contact_forces(s)
+        tip_forces.append(f)
+        tip_time.append(np.full(len(f), len(rec["time"]) - 1))
+        if progress is not None:
+            progress(s, rec, nsteps_total, done)
+    wall = time.perf_counter() - t0
+    rec = {k: np.asarray(v) for k, v in rec.items()}
+    tip = rec["tip_force"]
+    total = tip + rec["shaft_force"]
+    force = tip if mode == "growth" else total
+    pressure_series = force / area
+    k0, mean_p, sem_p = steady_mean(pressure_series)
+    _, mean_f, sem_f = steady_mean(force)
+    tip_forces = np.concatenate(tip_forces) if tip_forces else np.zeros(0)
+    tip_time = np.concatenate(tip_time).astype(np.int64) if tip_time else np.zeros(0, int)
+    steady_tip = tip_forces[tip_time >= k0]
+    return dict(
+        records=rec, pressure=pressure_series, tip_pressure=tip / area,
+        total_pressure=total / area, tip_contact_force=tip_forces,
+        tip_contact_record=tip_time, steady_start_index=int(k0),
+        steady_start_depth=float(rec["depth"][k0]), steady_mean_pressure=mean_p,
+        steady_sem_pressure=sem_p, steady_mean_force=mean_f, steady_sem_force=sem_f,
+        mean_tip_contact_force=float(steady_tip.mean()) if len(steady_tip) else 0.0,
+        wall_seconds=wall, steps=s.steps - steps0,
+        particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
+        inertial_number=inertial_number(velocity, d_root, d50, s.density, pressure))
