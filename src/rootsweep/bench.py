@@ -1,9 +1,9 @@
 """Throughput benchmark: S steps of a dense polydisperse packing at 100 kPa in a 6-wall box.
 
 The packing is built untimed and cached on disk.  Small packings (N <= BASE_MAX) are
-compacted directly; larger ones are built by tiling k^3 copies of a compacted sample of
-about N / k^3 grains side by side, dropping the few surplus grains at random, and letting
-the tiled box settle under the servo walls (see benchmarks/README.md).
+compacted directly; larger ones are built by tiling k^3 mirrored copies of a compacted
+sample of about N / k^3 grains, dropping the few surplus grains at random, and letting the
+tiled box settle under the servo walls (see benchmarks/README.md).
 """
 
 import json
@@ -19,7 +19,7 @@ BASE_MAX = 8000          # largest sample compacted directly
 PRESSURE = 1e5           # Pa
 D50 = 1e-3               # m
 SETTLE_CHUNK = 500       # servo steps between checks while a tiled packing settles
-SETTLE_MAX = 20000       # at most this many settling steps
+SETTLE_MAX = 5000        # at most this many settling steps
 
 
 def cache_dir():
@@ -82,28 +82,42 @@ def compact_sample(n, seed, progress=None):
 
 
 def tile(system, k, n_target, seed, progress=None):
-    """k^3 copies of a compacted sample side by side, trimmed to n_target grains."""
+    """k^3 mirrored copies of a compacted sample, trimmed to n_target grains.
+
+    Neighbouring copies are mirror images across their common face, so the grains that
+    touched a wall there meet their own images: each wall contact becomes a grain contact
+    and the interfaces are closed (plain translated copies would leave gaps between two
+    flat wall layers). Positions, velocities, spins and springs are reflected (polar
+    vectors flip the reflected component, axial vectors the two others)."""
     from .dem.system import System, Walls
     w = system.walls.pos
     lo = np.array([w[0], w[2], w[4]])
     size = np.array([w[1] - w[0], w[3] - w[2], w[5] - w[4]])
     pos0 = system.by_id("pos") - lo
+    vel0 = system.by_id("vel")
+    omg0 = system.by_id("omg")
     rad0 = system.by_id("rad")
     hi0, hj0, hh0 = system.history_pairs()
     nb = len(rad0)
-    pos, rad, hi, hj, hh = [], [], [], [], []
+    pos, vel, omg, rad, hi, hj, hh = [], [], [], [], [], [], []
     t = 0
     for a in range(k):
         for b in range(k):
             for c in range(k):
-                pos.append(pos0 + size * np.array([a, b, c]))
+                flip = np.array([a % 2, b % 2, c % 2], dtype=bool)
+                polar = np.where(flip, -1.0, 1.0)
+                axial = np.array([polar[1] * polar[2], polar[0] * polar[2],
+                                  polar[0] * polar[1]])
+                p = np.where(flip, size - pos0, pos0) + size * np.array([a, b, c])
+                pos.append(p)
+                vel.append(vel0 * polar)
+                omg.append(omg0 * axial)
                 rad.append(rad0)
                 hi.append(hi0 + t * nb)
                 hj.append(hj0 + t * nb)
-                hh.append(hh0)
+                hh.append(np.concatenate([hh0[:, :3] * polar, hh0[:, 3:] * axial], axis=1))
                 t += 1
-    pos = np.concatenate(pos)
-    rad = np.concatenate(rad)
+    pos, vel, omg, rad = (np.concatenate(x) for x in (pos, vel, omg, rad))
     hi, hj, hh = np.concatenate(hi), np.concatenate(hj), np.concatenate(hh)
     keep = np.ones(len(rad), bool)
     surplus = len(rad) - n_target
@@ -111,17 +125,16 @@ def tile(system, k, n_target, seed, progress=None):
         keep[np.random.default_rng(seed + 1).choice(len(rad), surplus, replace=False)] = False
     new_id = np.cumsum(keep) - 1
     ok = keep[hi] & keep[hj]
-    s = System(pos[keep], rad[keep], walls=Walls.box(0.0, size * k),
-               hist_pairs=(new_id[hi[ok]], new_id[hj[ok]], hh[ok]))
-    # the tile faces were flat walls: let the servo close the interfaces and re-equilibrate
+    s = System(pos[keep], rad[keep], walls=Walls.box(0.0, size * k), vel=vel[keep],
+               omg=omg[keep], hist_pairs=(new_id[hi[ok]], new_id[hj[ok]], hh[ok]))
     from .scenes.compaction import is_equilibrated
     s.walls.servo(PRESSURE)
     while s.steps < SETTLE_MAX:
         s.run(SETTLE_CHUNK)
-        ok, sig, ub = is_equilibrated(s, PRESSURE, stress_tol=0.02, unbalanced_tol=0.05)
+        ok_eq, sig, ub = is_equilibrated(s, PRESSURE, stress_tol=0.02, unbalanced_tol=0.05)
         if progress is not None:
             progress(s, sig, ub)
-        if ok:
+        if ok_eq:
             break
     return s
 

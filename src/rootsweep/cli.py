@@ -150,7 +150,7 @@ def _penetrate(args):
     if abs(it["ratio"] - args.ratio) > 1e-9 * args.ratio:
         raise ConfigError(f"--ratio {args.ratio} differs from the packing's intruder "
                           f"(sample.intruder.ratio = {it['ratio']})")
-    s = packing.from_dataset(src)
+    s = packing.from_dataset(src, max_overlap=pen["max_overlap"])
     d50 = float(src.attrs["D50"])
     z_tip = float(s.intr[3])
     depth = pen["depth_fraction"] * (z_tip - s.walls.pos[4])

@@ -10,7 +10,9 @@ Standard error of the steady mean: samples of a DEM force signal are correlated,
 naive sigma/sqrt(n) is too small. Flyvbjerg & Petersen (1989) blocking: average pairs of
 neighbours repeatedly; the SEM estimate rises with the block length and plateaus once
 blocks are longer than the correlation time. We take the largest estimate over block
-levels that keep at least 8 blocks, a conservative reading of the plateau.
+levels that keep at least 32 blocks (the estimate at n blocks has a relative error of
+1/sqrt(2(n-1)), 13 % at 32; fewer blocks would make the maximum a noisy upward bias), or at
+least 8 blocks for series shorter than 64 samples.
 """
 
 import math
@@ -35,11 +37,13 @@ def mser_start(y, batch=5):
     return best_d * batch
 
 
-def blocking_sem(y, min_blocks=8):
+def blocking_sem(y, min_blocks=None):
     """Standard error of the mean of a correlated series (Flyvbjerg-Petersen blocking)."""
     x = np.asarray(y, dtype=float)
     if len(x) < 2:
         return math.nan
+    if min_blocks is None:
+        min_blocks = 32 if len(x) >= 64 else 8
     best = 0.0
     while len(x) >= min_blocks:
         n = len(x)

@@ -125,7 +125,7 @@ class System:
     """
 
     def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
-                 dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.25,
+                 dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.5,
                  servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
                  hist_pairs=None, pos0=None, intruder=None, intruder_hist=None):
         self.law = law if law is not None else ContactLaw()

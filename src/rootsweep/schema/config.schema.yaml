@@ -75,6 +75,7 @@ properties:
       depth_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "penetration depth as a fraction of the distance from the start (chamber centre) to the bottom wall"}
       record_every: {type: integer, minimum: 1, default: 200}
       walls: {type: string, enum: [fixed, servo], default: fixed}
+      max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "an overlap deeper than this fraction of the smaller radius stops the run"}
   bench:
     type: object
     additionalProperties: false

@@ -1,0 +1,74 @@
+"""Hard cases: they stay finite and bounded, or stop with an error that says what to change.
+
+The samples are small and compacted to loose tolerances (stress within 5 %, unbalanced
+force 0.1, porosity 0.45) so that CI can afford them; what is tested is numerical
+robustness, not the physics of the steady state."""
+
+import numpy as np
+import pytest
+
+from rootsweep import config as cfgmod
+from rootsweep.dem import diagnostics as dg
+from rootsweep.dem.intruder import I_ZTIP, intruder_contacts
+from rootsweep.dem.system import InstabilityError
+from rootsweep.scenes.penetration import penetrate
+from rootsweep.scenes.sample import compact
+
+
+def loose_sample(d_chamber, ratio, seed=0):
+    cfg = cfgmod.validate({"sample": {
+        "D_chamber": d_chamber, "porosity": 0.45, "porosity_tol": 0.05, "stress_tol": 0.05,
+        "unbalanced_tol": 0.1, "seed": seed, "intruder": {"ratio": ratio},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
+    s, _ = compact(cfg["sample"])
+    return s
+
+
+@pytest.fixture(scope="module")
+def tiny_tip_sample():
+    return loose_sample(0.008, 0.03)
+
+
+def test_tip_much_smaller_than_the_grains(tiny_tip_sample):
+    """D_root/D50 = 0.03: the tip (radius 15 um) pushes grains 20-40 times larger aside;
+    no grain centre ever gets inside the body and overlaps stay a small fraction of the
+    tip radius."""
+    s = tiny_tip_sample
+    z0 = s.intr[I_ZTIP]
+    r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
+    assert np.all(np.isfinite(r["pressure"]))
+    assert r["records"]["max_overlap"].max() < 0.25
+    idx, on_tip, fn = intruder_contacts(s.pos, s.rad, s.intr, s.law.Ec)
+    if len(idx):
+        # overlap of the tip against its own radius
+        assert (fn / (s.law.Ec * s.rad[idx])).max() < 0.25 * 0.5 * 0.03e-3
+    assert np.all(np.isfinite(s.pos))
+
+
+def test_fast_intruder_is_stable_or_stopped(tiny_tip_sample):
+    """10 m/s (dynamic regime): bounded kinetic energy and overlaps at the computed time step,
+    or a clear error naming the velocity."""
+    s = tiny_tip_sample
+    z0 = s.intr[I_ZTIP]
+    try:
+        r = penetrate(s, 1e-3, "push", 10.0, 0.2 * (z0 - s.walls.pos[4]), record_every=100)
+    except InstabilityError as e:
+        assert "velocity" in str(e)
+        return
+    assert np.all(np.isfinite(r["pressure"]))
+    assert r["records"]["max_overlap"].max() < 0.25
+    assert np.all(np.isfinite(r["records"]["kinetic_energy"]))
+
+
+def test_large_intruder_in_a_small_chamber():
+    """D_root/D50 = 4 with the chamber only 2.5 D_root wide: wall forces, overlaps and the
+    kinetic energy stay bounded."""
+    s = loose_sample(0.010, 4.0, seed=1)
+    z0 = s.intr[I_ZTIP]
+    r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
+    rec = r["records"]
+    assert np.all(np.isfinite(r["pressure"])) and r["steady_mean_pressure"] > 0
+    assert rec["max_overlap"].max() < 0.25
+    assert np.all(rec["wall_stress"] < 50e6)
+    # kinetic energy stays well below the elastic energy stored in the sample
+    assert rec["kinetic_energy"].max() < dg.elastic_energy(s)
