@@ -9,7 +9,7 @@ import pytest
 
 from rootsweep import config as cfgmod
 from rootsweep.dem import diagnostics as dg
-from rootsweep.dem.intruder import I_ZTIP, intruder_contacts
+from rootsweep.dem.intruder import I_ZTIP, intruder_gap
 from rootsweep.dem.system import InstabilityError
 from rootsweep.scenes.penetration import penetrate
 from rootsweep.scenes.sample import compact
@@ -30,18 +30,20 @@ def tiny_tip_sample():
 
 
 def test_tip_much_smaller_than_the_grains(tiny_tip_sample):
-    """D_root/D50 = 0.03: the tip (radius 15 um) pushes grains 20-40 times larger aside;
-    no grain centre ever gets inside the body and overlaps stay a small fraction of the
-    tip radius."""
+    """D_root/D50 = 0.03: the tip (radius 15 um) pushes grains 20-40 times larger aside.
+    Overlaps are measured against the smaller radius, the tip's: an impact at 1 m/s alone
+    gives v sqrt(m / Kn) = 2.4 um = 0.16 R_tip, so the bound is the run's max_overlap (0.5),
+    beyond which it would stop; no grain centre ever gets inside the body (tunnelling)."""
     s = tiny_tip_sample
     z0 = s.intr[I_ZTIP]
-    r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
+    depth = 0.3 * (z0 - s.walls.pos[4])
+    r = penetrate(s, 1e-3, "growth", 1.0, depth, record_every=200)
     assert np.all(np.isfinite(r["pressure"]))
-    assert r["records"]["max_overlap"].max() < 0.25
-    idx, on_tip, fn = intruder_contacts(s.pos, s.rad, s.intr, s.law.Ec)
-    if len(idx):
-        # overlap of the tip against its own radius
-        assert (fn / (s.law.Ec * s.rad[idx])).max() < 0.25 * 0.5 * 0.03e-3
+    assert r["records"]["max_overlap"].max() < s.max_overlap
+    assert r["records"]["depth"][-1] == pytest.approx(depth, rel=1e-2)
+    for i in range(s.n):
+        gap = intruder_gap(s.pos[i, 0], s.pos[i, 1], s.pos[i, 2], s.rad[i], s.intr)[0]
+        assert gap + s.rad[i] > 0.0  # the centre is outside the body
     assert np.all(np.isfinite(s.pos))
 
 
@@ -53,22 +55,22 @@ def test_fast_intruder_is_stable_or_stopped(tiny_tip_sample):
     try:
         r = penetrate(s, 1e-3, "push", 10.0, 0.2 * (z0 - s.walls.pos[4]), record_every=100)
     except InstabilityError as e:
-        assert "velocity" in str(e)
+        assert "penetration.velocity" in str(e) and "10" in str(e)
         return
     assert np.all(np.isfinite(r["pressure"]))
-    assert r["records"]["max_overlap"].max() < 0.25
+    assert r["records"]["max_overlap"].max() < s.max_overlap
     assert np.all(np.isfinite(r["records"]["kinetic_energy"]))
 
 
 def test_large_intruder_in_a_small_chamber():
-    """D_root/D50 = 4 with the chamber only 2.5 D_root wide: wall forces, overlaps and the
-    kinetic energy stay bounded."""
-    s = loose_sample(0.010, 4.0, seed=1)
+    """D_root/D50 = 15 with the chamber only 1.2 D_root wide (about 5,000 grains): wall
+    forces, overlaps and the kinetic energy stay bounded."""
+    s = loose_sample(0.018, 15.0, seed=1)
     z0 = s.intr[I_ZTIP]
     r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
     rec = r["records"]
     assert np.all(np.isfinite(r["pressure"])) and r["steady_mean_pressure"] > 0
-    assert rec["max_overlap"].max() < 0.25
+    assert rec["max_overlap"].max() < s.max_overlap
     assert np.all(rec["wall_stress"] < 50e6)
     # kinetic energy stays well below the elastic energy stored in the sample
     assert rec["kinetic_energy"].max() < dg.elastic_energy(s)

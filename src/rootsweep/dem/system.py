@@ -311,6 +311,14 @@ class System:
         except Exception:  # the state may be garbage
             crit = "unknown (state not finite)"
         vmax = float(np.nanmax(np.abs(self.vel))) if self.vel.size else 0.0
+        if self.intr[0] != 0.0 and self.intr[7] != 0.0:
+            v = abs(self.intr[7])
+            r_tip = self.intr[4]
+            what += (f"; the intruder tip moves at {v:g} m/s (penetration.velocity): a grain "
+                     f"struck at that speed overlaps it by about {v:g} x sqrt(m / Kn), "
+                     f"{v * math.sqrt(1.0 / (self.inv_m.max() * self.law.Ec * self.rad.min())):.3g} m "
+                     f"for the lightest grain, against a tip radius of {r_tip:.3g} m: lower "
+                     f"penetration.velocity, or allow deeper overlaps (penetration.max_overlap)")
         raise InstabilityError(
             f"the run blew up at step {self.steps} (t = {self.time:.4e} s): {what}. "
             f"dt = {self.dt:.3e} s, critical step of the current network {crit}, largest "
