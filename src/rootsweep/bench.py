@@ -153,8 +153,10 @@ def bench_packing(n, seed=0, progress=None):
     return _load(path), False
 
 
-def run_bench(particles, steps, threads=None, seed=0, progress=None):
-    """Time `steps` steps of the dense packing; returns the result dict."""
+def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3):
+    """Time `steps` steps of the dense packing `repeat` times in a row (the trajectory
+    goes on) and keep the fastest: the machine is shared, and the minimum of repeats is the
+    least disturbed measurement (as timeit does). Returns the result dict."""
     import numba
     if threads is not None:
         numba.set_num_threads(int(threads))
@@ -162,9 +164,12 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None):
     system, cached = bench_packing(particles, seed, progress)
     system.walls.servo(PRESSURE)
     system.run(1)  # touch every array once (page faults) before timing
-    t0 = time.perf_counter()
-    system.run(steps)
-    wall = time.perf_counter() - t0
+    walls = []
+    for _ in range(max(1, int(repeat))):
+        t0 = time.perf_counter()
+        system.run(steps)
+        walls.append(time.perf_counter() - t0)
+    wall = min(walls)
     from .dem import diagnostics as dg
     return {
         "particles": int(system.n),
@@ -182,6 +187,7 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None):
         "_compile": cache_state,
         "_packing_cached": bool(cached),
         "_rebuilds": int(system.rebuilds),
+        "_all_wall_s": walls,
         "_cores": os.cpu_count(),
     }
 
@@ -201,7 +207,8 @@ def format_text(r):
         f"dt                     {r['dt']:.4e} s",
         f"contacts per particle  {r['contacts_per_particle']:.3f} (grain-grain only: "
         f"{r['_coordination_grain_grain']:.3f})",
-        f"wall time              {r['wall_s']:.3f} s",
+        f"wall time              {r['wall_s']:.3f} s (fastest of "
+        f"{', '.join(f'{w:.3f}' for w in r['_all_wall_s'])} s)",
         f"particle-steps / s     {r['particle_steps_per_s']:.4e}",
         f"JIT compile            {r['compile_s']:.2f} s ({r['_compile']})",
         f"threads                {r['threads']} (cores: {r['_cores']})",

@@ -28,7 +28,7 @@ def _bench(args):
             print(f"  building packing: step {system.steps}, wall stress "
                   f"{sig.mean() / 1e3:.1f} kPa, unbalanced {ub:.3f}", file=sys.stderr)
     r = run_bench(args.particles, args.steps, threads=args.threads, seed=args.seed,
-                  progress=progress)
+                  progress=progress, repeat=args.repeat)
     print(format_json(r) if args.json else format_text(r))
     return 0
 
@@ -219,6 +219,8 @@ def build_parser():
     b.add_argument("--threads", type=_positive_int("threads", 1, os.cpu_count() or 1),
                    default=None, help="Numba threads (default: NUMBA_NUM_THREADS or all cores)")
     b.add_argument("--seed", type=_positive_int("seed", 0), default=0)
+    b.add_argument("--repeat", type=_positive_int("repeat", 1, 100), default=3,
+                   help="time the S steps this many times in a row, report the fastest")
     b.add_argument("--json", action="store_true", help="one line of JSON")
     b.set_defaults(func=_bench)
     c = sub.add_parser("compact", help="loose cloud -> isotropic compaction -> packing HDF5")

@@ -62,6 +62,16 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
         wzi = omg[i, 2]
         for k in range(row[i], row[i + 1]):
             j = pj[k]
+            dx = pos[j, 0] - xi
+            dy = pos[j, 1] - yi
+            dz = pos[j, 2] - zi
+            rs = ri + rad[j]
+            if dx * dx + dy * dy + dz * dz >= rs * rs:
+                # apart: the contact (if any) has ended, its springs vanish
+                for c in range(6):
+                    hist[k, c] = 0.0
+                    out[k, c] = 0.0
+                continue
             (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
              fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
                 xi, yi, zi, pos[j, 0], pos[j, 1], pos[j, 2], ri, rad[j],
