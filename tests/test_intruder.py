@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from rootsweep.dem.intruder import (A_SHAFT_FX, A_TIP_FX, I_VSHAFT, I_VTIP, NACC,
                                     intruder_contacts, intruder_gap, make_intruder)
@@ -35,7 +35,10 @@ SURF = surface_samples()
 H = R_ROOT / math.tan(math.radians(ALPHA))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
+@example(rho=6.2e-159, zeta=0.0, theta=0.0, r_p=0.001953125)  # centre at the apex
+@example(rho=0.0, zeta=-1e-4, theta=0.0, r_p=2e-4)  # on the axis below the apex
+@example(rho=R_ROOT + 1e-4, zeta=R_ROOT / math.tan(math.radians(ALPHA)), theta=1.0, r_p=2e-4)
 @given(rho=st.floats(0.0, 3 * R_ROOT), zeta=st.floats(-2 * R_ROOT, 6e-3),
        theta=st.floats(0, 2 * math.pi), r_p=st.floats(0.02 * R_ROOT, 2 * R_ROOT))
 def test_gap_and_normal_match_brute_force(rho, zeta, theta, r_p):

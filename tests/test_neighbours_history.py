@@ -21,7 +21,7 @@ def listed_pairs(s):
     return pair_set(s.ids[pi], s.ids[s.pj])
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
 @given(n=st.integers(2, 300), spread=st.floats(0.0, 0.6), density=st.floats(0.05, 0.6),
        skin=st.floats(0.01, 0.5), seed=st.integers(0, 2 ** 31))
 def test_pair_list_equals_brute_force(n, spread, density, skin, seed):

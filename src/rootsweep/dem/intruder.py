@@ -94,20 +94,24 @@ def intruder_gap(px, py, pz, r_p, intr):
         fn_r = 1.0
         fn_z = 0.0
     inside = zeta >= 0.0 and zeta <= ztop and rho <= min(zeta * tan_a, R)
-    if d > 0.0:
-        n_r = (rho - q_r) / d
-        n_z = (zeta - q_z) / d
+    if d > 1e-12 * R:
+        n_r = rho - q_r
+        n_z = zeta - q_z
+        norm = math.sqrt(n_r * n_r + n_z * n_z)
+        n_r /= norm
+        n_z /= norm
         if inside:
             n_r = -n_r
             n_z = -n_z
     else:
+        # the centre is on the surface (to round-off): the feature's outward normal
         n_r = fn_r
         n_z = fn_z
     gap = (-d if inside else d) - r_p
-    if rho > 0.0:
+    if rho > 1e-12 * R:
         er_x = dx / rho
         er_y = dy / rho
-    else:
+    else:  # on the axis (to round-off; rho^2 may have underflowed): any radial direction
         er_x = 1.0
         er_y = 0.0
     return gap, n_r * er_x, n_r * er_y, n_z, on_tip
