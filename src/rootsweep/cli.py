@@ -171,7 +171,7 @@ def _penetrate(args):
     r = penetrate(s, d50, pen["mode"], pen["velocity"], depth, pen["record_every"],
                   pen["walls"], float(src.attrs["pressure_target"]), progress,
                   pen["representation"], pen["chain_spacing"], pen["safety"],
-                  pen["density_scale"], pen["inertial_bound"])
+                  pen["density_scale"], pen["inertial_bound"], pen["active_zone"])
     bar.close()
     rec = r["records"]
     nt = len(rec["time"])
@@ -190,6 +190,8 @@ def _penetrate(args):
         "max_overlap": ("time", rec["max_overlap"], {"units": "1",
                         "long_name": "largest overlap in the last step / the smaller radius (grain-grain, chain) or the grain radius (rigid surfaces)"}),
         "wall_stress": (("time", "wall"), rec["wall_stress"], {"units": "Pa"}),
+        "frozen_fraction": ("time", rec["frozen_fraction"], {"units": "1", "long_name":
+                            "fraction of the grains frozen (active zone) at the record"}),
         "tip_contact_force": ("contact", r["tip_contact_force"], {"units": "N"}),
         "tip_contact_record": ("contact", r["tip_contact_record"], {"units": "1",
                                "long_name": "index along time of the record"}),
@@ -208,7 +210,9 @@ def _penetrate(args):
         mean_tip_contact_force=r["mean_tip_contact_force"],
         particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
         dt=s.dt, walls=pen["walls"], chain_spacing=pen["chain_spacing"],
-        safety=r["safety"], density_scale=r["density_scale"], packing=str(args.packing), records=nt)
+        safety=r["safety"], density_scale=r["density_scale"],
+        active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
+        refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)
     store.write(ds, args.out)
     print(f"{args.out}: {pen['mode']} at D_root/D50 = {args.ratio:g}: steady pressure "
           f"{r['steady_mean_pressure'] / 1e6:.4g} +/- {r['steady_sem_pressure'] / 1e6:.2g} MPa, "

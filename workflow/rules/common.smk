@@ -30,11 +30,13 @@ SAFETY = config["penetration"].get("safety", 0.5)
 MSCALE = config["penetration"].get("density_scale", 1.0)
 
 
-def run_path(mode, ratio, cd50=None, velocity=None, rep=None, safety=None, mscale=None):
-    """results/runs/<mode>_r<ratio>_c<D_chamber/D50>_v<velocity>_<representation>
-    _s<safety>_m<density scale>.h5 (defaults: the profile's penetration section)."""
+def run_path(mode, ratio, cd50=None, velocity=None, rep=None, safety=None, mscale=None, lev=""):
+    """results/runs/<mode>_r<ratio>_c<D_chamber/D50>[_<lev>]_v<velocity>_<representation>
+    _s<safety>_m<density scale>.h5 (defaults: the profile's penetration section; lev: pr
+    refined packing, az active zone, praz both)."""
     cd50 = chamber_d50(ratio) if cd50 is None else cd50
-    return (f"results/runs/{mode}_r{fmt(ratio)}_c{fmt(cd50)}_v{fmt(V0 if velocity is None else velocity)}"
+    tag = f"_{lev}" if lev else ""
+    return (f"results/runs/{mode}_r{fmt(ratio)}_c{fmt(cd50)}{tag}_v{fmt(V0 if velocity is None else velocity)}"
             f"_{REP if rep is None else rep}_s{fmt(SAFETY if safety is None else safety)}"
             f"_m{fmt(MSCALE if mscale is None else mscale)}.h5")
 
@@ -114,11 +116,31 @@ def sve_settings():
                     kw["rep"] = v
                 elif lever == "chamber_scale":
                     cdl = v * cd  # the profile's chamber, enlarged (or shrunk) by v
+                elif lever in ("refinement", "active_zone", "refinement+active_zone"):
+                    # value: the chamber scale it runs at (1: the profile's chamber); at a
+                    # scale != 1 the comparison is with the plain run of the same chamber
+                    cdl = v * cd
+                    kw["lev"] = {"refinement": "pr", "active_zone": "az",
+                                 "refinement+active_zone": "praz"}[lever]
+                    if v != 1.0:
+                        plain = run_path("growth", ratio, cdl, **base)
+                        entries.append(dict(ratio=ratio, lever="chamber_scale", value=v,
+                                            role="lever", path=plain))
+                        entries.append(dict(ratio=ratio, lever=lever, value=v, role="lever",
+                                            path=run_path("growth", ratio, cdl, **kw),
+                                            baseline=plain))
+                        continue
                 else:
                     raise ValueError(f"speed_vs_error.levers: unknown lever {lever!r}")
                 entries.append(dict(ratio=ratio, lever=lever, value=v, role="lever",
                                     path=run_path("growth", ratio, cdl, **kw)))
-    return entries, refused
+    seen, unique = set(), []
+    for e in entries:  # a chamber lever may be listed twice
+        key = (e["ratio"], e["lever"], str(e["value"]), e["path"])
+        if key not in seen:
+            seen.add(key)
+            unique.append(e)
+    return unique, refused
 
 
 # ---- benchmarks for the report (analysis.smk)
@@ -131,7 +153,8 @@ def all_benchmarks(wildcards):
     runs += [e["path"] for e in sve_settings()[0]]
     stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
     names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
-    packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0] for s in stems})
+    packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
+                    .replace("_az", "") for s in stems})
     names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
     cd = fmt(config["triaxial"]["chamber_per_d50"])
     names += [f"results/benchmarks/compact_plain_c{cd}.tsv", f"results/benchmarks/triaxial_c{cd}.tsv",

@@ -9,6 +9,8 @@ rule penetrate:
     wildcard_constraints:
         mode="growth|push",
         rep="analytic|sphere_chain",
+        cd50=r"[0-9.]+",
+        mscale=r"[0-9.]+",
     log:
         "results/logs/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_s{safety}_m{mscale}.log",
     benchmark:
@@ -16,6 +18,37 @@ rule penetrate:
     params:
         penetration=lambda w: dict(config["penetration"], safety=float(w.safety),
                                    density_scale=float(w.mscale)),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=3000,
+    script:
+        "../scripts/penetrate.py"
+
+
+rule penetrate_levers:
+    """Runs with the scale levers of speed_vs_error: lev = pr (refined packing), az (active
+    zone: speed_vs_error.active_zone) or praz (both)."""
+    input:
+        packing=lambda w: (f"results/packings/intruder_r{w.ratio}_c{w.cd50}"
+                           f"{'_pr' if 'pr' in w.lev else ''}.h5"),
+    output:
+        "results/runs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.h5",
+    wildcard_constraints:
+        mode="growth|push",
+        rep="analytic|sphere_chain",
+        cd50=r"[0-9.]+",
+        lev="pr|az|praz",
+    log:
+        "results/logs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.log",
+    benchmark:
+        "results/benchmarks/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.tsv"
+    params:
+        penetration=lambda w: dict(config["penetration"], safety=float(w.safety),
+                                   density_scale=float(w.mscale),
+                                   active_zone=(dict(SVE["active_zone"]) if "az" in w.lev
+                                                else None)),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

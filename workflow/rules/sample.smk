@@ -7,6 +7,8 @@ rule compact_intruder:
         warm=rules.numba_warm.output,
     output:
         "results/packings/intruder_r{ratio}_c{cd50}.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
     log:
         "results/logs/compact_intruder_r{ratio}_c{cd50}.log",
     benchmark:
@@ -14,6 +16,32 @@ rule compact_intruder:
     params:
         sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
                               intruder={"ratio": float(w.ratio)}),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=2000,
+    script:
+        "../scripts/compact.py"
+
+
+rule compact_intruder_refined:
+    """The same packing with particle refinement (speed_vs_error.refinement): grains of
+    the PSD near the axis, coarser shells towards the walls."""
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/packings/intruder_r{ratio}_c{cd50}_pr.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
+    log:
+        "results/logs/compact_intruder_r{ratio}_c{cd50}_pr.log",
+    benchmark:
+        "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_pr.tsv"
+    params:
+        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
+                              intruder={"ratio": float(w.ratio)},
+                              refinement=dict(SVE["refinement"])),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

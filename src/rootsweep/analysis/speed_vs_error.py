@@ -1,7 +1,8 @@
 """Speed against error of the scale levers (issue 6): one setting changed at a time from a
 reference run at the finest setting; the error is that of the steady pressure.
 
-relative_error = p / p_ref - 1, its standard error sqrt(sem^2 + (p sem_ref / p_ref)^2) / p_ref
+relative_error = p / p_ref - 1 (p_ref: the reference run of the ratio, or for a lever run in
+an enlarged chamber the plain run of that chamber at the reference settings, `baseline`), its standard error sqrt(sem^2 + (p sem_ref / p_ref)^2) / p_ref
 (both steady means carry their blocking standard errors; the runs are independent).
 """
 
@@ -26,18 +27,28 @@ def collect(entries, refused=()):
     rows = []
     for e in entries:
         a = store.read(e["path"]).attrs
-        rows.append(dict(e, p=float(a["steady_mean_pressure"]),
+        rows.append(dict(e, particles=float(a["particles"]),
+                         frozen=float(a.get("mean_frozen_fraction", 0.0)),
+                         p=float(a["steady_mean_pressure"]),
                          sem=float(a["steady_sem_pressure"]),
                          wall=float(a["wall_seconds"]),
                          psteps=float(a["particles"]) * float(a["steps"]),
                          rate=float(a["particle_steps_per_s"]),
                          inertial=float(a["inertial_number"]), dt=float(a["dt"])))
     refs = {r["ratio"]: r for r in rows if r["role"] == "reference"}
-    err, err_s, speedup = [], [], []
+    by_path = {str(r["path"]): r for r in rows}
+    err, err_s, speedup, against = [], [], [], []
     for r in rows:
         ref = refs.get(r["ratio"])
+        if r.get("baseline"):
+            # a lever run in a larger chamber: compared with the plain run of that chamber
+            ref = by_path.get(str(r["baseline"]))
+            if ref is None:
+                raise ValueError(f"{r['path']}: its baseline {r['baseline']} is not among "
+                                 f"the entries")
         if ref is None:
             raise ValueError(f"no reference run at D_root/D50 = {r['ratio']}")
+        against.append(str(ref["path"]))
         e, s = relative_error(r["p"], r["sem"], ref["p"], ref["sem"])
         err.append(e)
         err_s.append(s)
@@ -55,6 +66,9 @@ def collect(entries, refused=()):
         "particle_steps_per_s": ("setting", col("rate"), {"units": "1/s"}),
         "inertial_number": ("setting", col("inertial"), {"units": "1"}),
         "dt": ("setting", col("dt"), {"units": "s"}),
+        "particles": ("setting", col("particles"), {"units": "1"}),
+        "frozen_fraction": ("setting", col("frozen"), {"units": "1", "long_name":
+                            "mean fraction of grains frozen by the active zone"}),
         "relative_error": ("setting", np.array(err), {"units": "1",
                            "long_name": "steady pressure / reference - 1"}),
         "relative_error_sem": ("setting", np.array(err_s), {"units": "1"}),
@@ -66,6 +80,7 @@ def collect(entries, refused=()):
         "lever": ("setting", [str(r["lever"]) for r in rows], {"units": "1"}),
         "value": ("setting", [str(r["value"]) for r in rows], {"units": "1"}),
         "role": ("setting", [str(r["role"]) for r in rows], {"units": "1"}),
+        "compared_with": ("setting", against, {"units": "1"}),
     })
     ds.attrs["refused"] = "; ".join(
         f"D_root/D50 = {r['ratio']}: {r['lever']} = {r['value']} ({r['why']})" for r in refused)

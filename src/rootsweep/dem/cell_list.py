@@ -5,6 +5,12 @@ A half neighbour list in CSR form: for particle i the candidate partners j > i a
 A pair is listed when the gap between the two spheres is below ``skin``; the list stays
 valid until some particle has moved more than ``skin / 2`` since the build.
 
+Wide size distributions (e.g. particle refinement, where grains grow several times larger
+towards the walls): cells sized by the largest grain would hold dozens of small grains
+each, so when the largest radius exceeds 1.5 x the median the cells are sized by 1.5 x the
+median radius instead and each particle scans as many cells as its own reach needs,
+ceil((r_i + r_max + skin) / cell size) along each axis (one for the usual narrow PSD).
+
 Every routine is deterministic: counting sorts are stable and each row is built by one
 thread in a fixed order, so the list does not depend on the number of threads.
 """
@@ -35,7 +41,8 @@ def cell_grid(pos, rad, skin, max_cells_per_particle):
     for i in range(n):
         if rad[i] > rmax:
             rmax = rad[i]
-    h = 2.0 * rmax + skin
+    rcell = min(rmax, 1.5 * np.median(rad))
+    h = 2.0 * rcell + skin
     ncell = np.empty(3, dtype=np.int64)
     while True:
         total = 1
@@ -92,9 +99,13 @@ def cell_order(pos, lo, size, ncell):
 
 
 @njit(cache=True)
-def _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, out, write):
+def _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, out, write, rmax):
     """Count (write=False) or list (write=True, into out) the partners j > i of i."""
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
+    reach = rad[i] + rmax + skin
+    rx = max(1, int(math.ceil(reach / size[0])))
+    ry = max(1, int(math.ceil(reach / size[1])))
+    rz = max(1, int(math.ceil(reach / size[2])))
     cx = _cell_coord(pos[i, 0], lo[0], size[0], nx)
     cy = _cell_coord(pos[i, 1], lo[1], size[1], ny)
     cz = _cell_coord(pos[i, 2], lo[2], size[2], nz)
@@ -103,9 +114,9 @@ def _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, out, write)
     zi = pos[i, 2]
     ri = rad[i]
     cnt = 0
-    for gz in range(max(cz - 1, 0), min(cz + 2, nz)):
-        for gy in range(max(cy - 1, 0), min(cy + 2, ny)):
-            for gx in range(max(cx - 1, 0), min(cx + 2, nx)):
+    for gz in range(max(cz - rz, 0), min(cz + rz + 1, nz)):
+        for gy in range(max(cy - ry, 0), min(cy + ry + 1, ny)):
+            for gx in range(max(cx - rx, 0), min(cx + rx + 1, nx)):
                 c = (gz * ny + gy) * nx + gx
                 for p in range(cell_start[c], cell_start[c + 1]):
                     j = order[p]
@@ -128,15 +139,20 @@ def build_pairs(pos, rad, skin, lo, size, ncell, cell_start, order):
     n = pos.shape[0]
     counts = np.empty(n, dtype=np.int64)
     dummy = np.empty(0, dtype=np.int64)
+    rmax = 0.0
+    for i in range(n):
+        if rad[i] > rmax:
+            rmax = rad[i]
     for i in prange(n):
-        counts[i] = _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, dummy, False)
+        counts[i] = _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, dummy,
+                              False, rmax)
     row = np.zeros(n + 1, dtype=np.int64)
     for i in range(n):
         row[i + 1] = row[i] + counts[i]
     pj = np.empty(row[n], dtype=np.int64)
     for i in prange(n):
         seg = pj[row[i]:row[i + 1]]
-        _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, seg, True)
+        _scan_row(i, pos, rad, skin, lo, size, ncell, cell_start, order, seg, True, rmax)
         # insertion sort of the short row
         for a in range(1, seg.shape[0]):
             v = seg[a]

@@ -12,17 +12,37 @@ the neighbour list must be rebuilt or the run blew up.  Race-free and determinis
 
 Nothing depends on how the iterations are split among threads, so the results are
 bit-identical for any thread count.
+
+Two switches make a scene pay only for what it needs (issue 6), without a second copy of
+the loop:
+
+* wall reach: ``wall_on[w] = 0`` skips wall w for every grain; the System sets it at each
+  neighbour rebuild for a fixed wall that no grain can reach before the next rebuild (every
+  grain's gap at the build >= skin / 2, and no grain moves farther than skin / 2 between
+  builds);
+* active zone (``P_ZONE_EVERY > 0``, scenes with an intruder): a grain farther than
+  ``P_ZONE_R`` from the tip apex whose speed (|v| + |omega| r) is below ``P_V_FREEZE`` is
+  frozen (if the speed its net force would add before the next check is below
+  ``P_V_FREEZE`` too): its velocity and spin are set to zero and it is no longer integrated. A pair of
+  two frozen grains is skipped (no relative motion: its springs and force stay as they
+  are, and nobody integrates that force); a pair with one moving grain is computed as
+  usual, so moving grains see frozen ones as rigid grains. A frozen grain wakes (is
+  integrated again from the next step) when a listed neighbour moves faster than
+  ``P_V_WAKE``, when it touches the intruder, or when the tip comes within ``P_ZONE_R``
+  (zone check every ``P_ZONE_EVERY`` steps).
 """
+
+import math
 
 import numpy as np
 from numba import njit, prange
 
 from .contact_law import sphere_sphere, surface_normal_stiffness
 from .integrator import kick_drift
-from .intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_REP, I_VTIP, I_ZTIP,
-                       I_ZTOP, NACC, REP_ANALYTIC)
+from .intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_REP,
+                       I_VTIP, I_ZTIP, I_ZTOP, NACC, REP_ANALYTIC)
 from .intruder_contact import intruder_on_grain
-from .walls import ABSENT, servo_update, wall_gap
+from .walls import servo_update, wall_gap
 
 BLOCK = 256  # particles per reduction block (fixed: the sum order must not depend on threads)
 
@@ -35,15 +55,56 @@ CHAIN_SLOTS = 4  # a grain touched more intruder parts than it has spring slots
 
 # layout of the parameter vector
 P_DT, P_EC, P_ALPHA_S, P_ALPHA_R, P_TAN_PHI, P_ETA_R, P_DAMPING, P_SKIN, P_MAX_OVERLAP, \
-    P_SERVO_GAIN, P_SERVO_MAX_STEP = range(11)
-NPARAM = 11
+    P_SERVO_GAIN, P_SERVO_MAX_STEP, P_ZONE_EVERY, P_ZONE_R, P_V_FREEZE, P_V_WAKE = range(15)
+NPARAM = 15
+
+
+@njit(cache=True, inline="always")
+def _speed2(vx, vy, vz, wx, wy, wz, r):
+    """Square of |v| + |omega| r, the fastest speed of a point of the grain (bound)."""
+    s = math.sqrt(vx * vx + vy * vy + vz * vz) + r * math.sqrt(wx * wx + wy * wy + wz * wz)
+    return s * s
+
+
+@njit(cache=True, parallel=True)
+def update_zone(pos, vel, omg, rad, inv_m, inv_i, frc, trq, frozen, intr, r_zone, v_freeze,
+                horizon):
+    """Active-zone check: grains within r_zone of the tip apex are active; others freeze
+    (velocity and spin set to zero) when their speed is below v_freeze and so is the speed
+    their last net force and torque would add over `horizon` seconds (the zone check
+    interval): a grain that carries a changing load, or was just woken, is not frozen."""
+    n = pos.shape[0]
+    ax = intr[I_AX]
+    ay = intr[I_AY]
+    az = intr[I_ZTIP]
+    rz2 = r_zone * r_zone
+    vf2 = v_freeze * v_freeze
+    for i in prange(n):
+        dx = pos[i, 0] - ax
+        dy = pos[i, 1] - ay
+        dz = pos[i, 2] - az
+        if dx * dx + dy * dy + dz * dz < rz2:
+            frozen[i] = 0
+        elif frozen[i] == 0 and _speed2(vel[i, 0], vel[i, 1], vel[i, 2], omg[i, 0],
+                                         omg[i, 1], omg[i, 2], rad[i]) < vf2 and \
+                _speed2(frc[i, 0], frc[i, 1], frc[i, 2], trq[i, 0], trq[i, 1], trq[i, 2],
+                        rad[i] * inv_i[i] / inv_m[i]) * (inv_m[i] * horizon) ** 2 < vf2:
+            frozen[i] = 1
+            for a in range(3):
+                vel[i, a] = 0.0
+                omg[i, a] = 0.0
 
 
 @njit(cache=True, parallel=True)
 def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
-                dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
-    """Contact forces of every listed pair; row-owned sums into frc/trq, reactions into out."""
+                dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake, v_wake):
+    """Contact forces of every listed pair; row-owned sums into frc/trq, reactions into out.
+
+    With the active zone on (zone), pairs of two frozen grains are skipped and a frozen
+    grain next to a grain faster than v_wake is flagged in wake (only ever set to 1, read
+    after the loop: the outcome does not depend on the thread schedule)."""
     n = pos.shape[0]
+    v_wake2 = v_wake * v_wake
     for i in prange(n):
         fx = 0.0
         fy = 0.0
@@ -62,8 +123,22 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
         wxi = omg[i, 0]
         wyi = omg[i, 1]
         wzi = omg[i, 2]
+        fast_i = False
+        fi = False
+        if zone:
+            fi = frozen[i] != 0
+            fast_i = _speed2(vxi, vyi, vzi, wxi, wyi, wzi, ri) > v_wake2
         for k in range(row[i], row[i + 1]):
             j = pj[k]
+            if zone:
+                fj = frozen[j] != 0
+                if fi and fj:
+                    continue  # two rigid grains: force and springs unchanged, unused
+                if fj and fast_i:
+                    wake[j] = 1
+                elif fi and _speed2(vel[j, 0], vel[j, 1], vel[j, 2], omg[j, 0], omg[j, 1],
+                                    omg[j, 2], rad[j]) > v_wake2:
+                    wake[i] = 1
             dx = pos[j, 0] - xi
             dy = pos[j, 1] - yi
             dz = pos[j, 2] - zi
@@ -115,10 +190,14 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
 
 @njit(cache=True, parallel=True)
 def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
-                     wall_pos, wall_mode, ec, dt, damping, intr, ihist,
-                     alpha_s, alpha_r, tan_phi, eta_r, rolling,
+                     wall_pos, wall_mode, wall_on, ec, dt, damping, intr, ihist,
+                     alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake,
                      b_wf, b_wk, b_disp, b_ov, b_bad, b_acc, b_ovf):
-    """Gather reactions, add wall and intruder contacts, integrate; per-block partials."""
+    """Gather reactions, add wall and intruder contacts, integrate; per-block partials.
+
+    A frozen grain (active zone) gathers no reactions and is not integrated; its wall and
+    intruder contacts are still computed (wall stresses, tip force), and touching the
+    intruder or a wake flag makes it active from the next step."""
     n = pos.shape[0]
     nb = b_disp.shape[0]
     has_intruder = intr[I_ACTIVE] != 0.0
@@ -139,7 +218,10 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
             tx = trq[i, 0]
             ty = trq[i, 1]
             tz = trq[i, 2]
+            still = zone and frozen[i] != 0
             for q in range(trow[i], trow[i + 1]):
+                if still:
+                    break
                 k = tlist[q]
                 fx += out[k, 0]
                 fy += out[k, 1]
@@ -152,7 +234,7 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                 omax = ovr[i]
             # frictionless walls: normal force only
             for w in range(6):
-                if wall_mode[w] == ABSENT:
+                if wall_on[w] == 0:
                     continue
                 a = w // 2
                 side = w % 2
@@ -202,12 +284,19 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                     omax = ratio
                 if ovf != 0:
                     b_ovf[b] = 1
+                if still and ntip + nshaft > 0.0:
+                    wake[i] = 1
             frc[i, 0] = fx
             frc[i, 1] = fy
             frc[i, 2] = fz
             trq[i, 0] = tx
             trq[i, 1] = ty
             trq[i, 2] = tz
+            if still:
+                if wake[i] != 0:
+                    frozen[i] = 0
+                    wake[i] = 0
+                continue
             im = inv_m[i]
             ii = inv_i[i]
             pos[i, 0], vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
@@ -236,14 +325,15 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
 @njit(cache=True)
 def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq,
             row, pj, hist, out, trow, tlist,
-            wall_pos, wall_vel, wall_mode, wall_target, wall_force, wall_stiff,
-            params, rolling, info, intr, ihist, acc):
+            wall_pos, wall_vel, wall_mode, wall_on, wall_target, wall_force, wall_stiff,
+            params, rolling, info, intr, ihist, acc, frozen, wake):
     """Run up to nsteps steps. Returns (status, steps done).
 
     info receives: [0] largest overlap / radius seen in the last step, [1] index of the
     first non-finite particle (or -1), [2] largest squared displacement since the build.
     acc[:NACC] accumulates the intruder's reactions summed over steps, acc[NACC] the
-    number of steps summed (the caller resets it).
+    number of steps summed (the caller resets it). info[3] counts the steps since the last
+    active-zone check (carried across calls).
     """
     n = pos.shape[0]
     dt = params[P_DT]
@@ -257,6 +347,11 @@ def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq,
     max_ov = params[P_MAX_OVERLAP]
     gain = params[P_SERVO_GAIN]
     max_step = params[P_SERVO_MAX_STEP]
+    zone_every = int(params[P_ZONE_EVERY])
+    zone = zone_every > 0 and intr[I_ACTIVE] != 0.0
+    r_zone = params[P_ZONE_R]
+    v_freeze = params[P_V_FREEZE]
+    v_wake = params[P_V_WAKE]
     nb = (n + BLOCK - 1) // BLOCK
     b_wf = np.zeros((nb, 6))
     b_wk = np.zeros((nb, 6))
@@ -267,11 +362,18 @@ def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq,
     b_ovf = np.zeros(nb, dtype=np.int64)
     ovr = np.zeros(n)
     for step in range(nsteps):
+        if zone:
+            if info[3] >= zone_every:
+                update_zone(pos, vel, omg, rad, inv_m, inv_i, frc, trq, frozen, intr, r_zone,
+                            v_freeze, zone_every * dt)
+                info[3] = 0.0
+            info[3] += 1.0
         pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
-                    dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+                    dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake,
+                    v_wake)
         gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
-                         wall_pos, wall_mode, ec, dt, damping, intr, ihist,
-                         alpha_s, alpha_r, tan_phi, eta_r, rolling,
+                         wall_pos, wall_mode, wall_on, ec, dt, damping, intr, ihist,
+                         alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake,
                          b_wf, b_wk, b_disp, b_ov, b_bad, b_acc, b_ovf)
         dmax = 0.0
         ovf = 0

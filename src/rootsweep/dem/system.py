@@ -181,7 +181,15 @@ class System:
         self.steps = 0
         self.time = 0.0
         self.rebuilds = 0
-        self.info = np.zeros(3)
+        self.info = np.zeros(4)
+        # active zone (off: zone_every = 0) and per-grain frozen / wake flags
+        self.zone = None
+        self.frozen = np.zeros(n, dtype=np.int8)
+        self.wake = np.zeros(n, dtype=np.int8)
+        # wall reach switch (set at every rebuild); skip_unreached_walls = False computes
+        # every present wall for every grain (the reference the switch is measured against)
+        self.skip_unreached_walls = True
+        self.wall_on = np.ones(6, dtype=np.int64)
         # empty list, then the first build
         self.row = np.zeros(n + 1, dtype=np.int64)
         self.pj = np.zeros(0, dtype=np.int64)
@@ -238,7 +246,8 @@ class System:
         order, cell_start = cell_order(ref, lo, size, ncell)
         new_index = np.empty(n, dtype=np.int64)
         new_index[order] = np.arange(n)
-        for name in ("pos", "vel", "omg", "rad", "inv_m", "inv_i", "ids", "frc", "trq", "ihist"):
+        for name in ("pos", "vel", "omg", "rad", "inv_m", "inv_i", "ids", "frc", "trq", "ihist",
+                     "frozen", "wake"):
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[order]))
         ref = np.ascontiguousarray(ref[order])
         row, pj = build_pairs(ref, self.rad, self.skin, lo, size, ncell, cell_start,
@@ -253,6 +262,42 @@ class System:
         self.out = np.zeros((len(pj), 6))
         self.pos0 = ref.copy()
         self.rebuilds += 1
+        self.update_wall_reach()
+
+    def update_wall_reach(self):
+        """wall_on[w] = 0 for an absent wall, and for a fixed wall that no grain can reach
+        before the next rebuild (every gap at the build >= skin / 2: grains move less than
+        skin / 2 between builds). Servo and moving walls are always computed."""
+        w = self.walls
+        for k in range(6):
+            if w.mode[k] == ABSENT:
+                self.wall_on[k] = 0
+            elif not self.skip_unreached_walls or w.mode[k] != FIXED or w.vel[k] != 0.0:
+                self.wall_on[k] = 1
+            else:
+                a, side = k // 2, k % 2
+                x = self.pos0[:, a]
+                gap = (x - self.rad - w.pos[k]) if side == 0 else (w.pos[k] - x - self.rad)
+                self.wall_on[k] = int(gap.size > 0 and gap.min() < 0.5 * self.skin)
+
+    def set_active_zone(self, radius, v_freeze, v_wake, every):
+        """Turn the active zone on (see simulate.py): grains farther than radius [m] from
+        the tip apex freeze below speed v_freeze [m/s] and wake when a neighbour is faster
+        than v_wake; the zone is checked every `every` steps. radius = None turns it off."""
+        if radius is None:
+            self.zone = None
+            self.frozen[:] = 0
+            return
+        check_range("active_zone radius", radius, 0, None, lo_open=True)
+        check_range("active_zone freeze speed", v_freeze, 0, None, lo_open=True)
+        check_range("active_zone wake speed", v_wake, v_freeze, None)
+        check_range("active_zone every", every, 1, None)
+        self.zone = (float(radius), float(v_freeze), float(v_wake), int(every))
+        self.info[3] = float(every)  # check at the first step
+
+    @property
+    def frozen_fraction(self):
+        return float(np.count_nonzero(self.frozen)) / self.n
 
     def set_history(self, id_i, id_j, hist):
         """Set the springs of contacts given by original ids (for restarts)."""
@@ -284,6 +329,12 @@ class System:
         p[simulate.P_MAX_OVERLAP] = self.max_overlap
         p[simulate.P_SERVO_GAIN] = self.servo_gain
         p[simulate.P_SERVO_MAX_STEP] = self.servo_max_step
+        if self.zone is not None:
+            r, vf, vw, every = self.zone
+            p[simulate.P_ZONE_EVERY] = every
+            p[simulate.P_ZONE_R] = r
+            p[simulate.P_V_FREEZE] = vf
+            p[simulate.P_V_WAKE] = vw
         return p
 
     def run(self, nsteps):
@@ -292,13 +343,15 @@ class System:
         self.check_time_step()
         params = self.params()
         w = self.walls
+        self.update_wall_reach()  # the wall modes may have changed since the last build
         done = 0
         while done < nsteps:
             status, k = simulate.advance(
                 nsteps - done, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
                 self.pos0, self.frc, self.trq, self.row, self.pj, self.hist, self.out,
-                self.trow, self.tlist, w.pos, w.vel, w.mode, w.target, w.force, w.stiffness,
-                params, self.rolling, self.info, self.intr, self.ihist, self.acc)
+                self.trow, self.tlist, w.pos, w.vel, w.mode, self.wall_on, w.target, w.force,
+                w.stiffness, params, self.rolling, self.info, self.intr, self.ihist, self.acc,
+                self.frozen, self.wake)
             done += k
             self.steps += k
             self.time += k * self.dt

@@ -43,7 +43,8 @@ def inertial_number(velocity, d_root, d50, density, pressure):
 
 def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
-              chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1):
+              chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
+              active_zone=None):
     """Drive the intruder of a System (compacted around it) down by `depth`.
 
     representation: 'analytic' (cone + cylinder) or 'sphere_chain' (the paper's shaft of
@@ -54,7 +55,9 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     Scale levers (issue 6): safety sets dt = safety x the critical step of the network at the
     start (None: keep the packing's dt); density_scale multiplies every grain's mass and
     inertia (dt grows as its square root) and is admitted only while the inertial number of
-    the scaled run stays below inertial_bound."""
+    the scaled run stays below inertial_bound. active_zone (dict: per_root, per_d50,
+    freeze_fraction, wake_fraction, every, or None) freezes the grains far from the tip
+    (see dem/simulate.py); the fraction frozen is recorded."""
     s = system
     if s.intr[I_ACTIVE] == 0.0:
         raise ConfigError("the packing has no intruder: compact it with sample.intruder set")
@@ -103,6 +106,21 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
                                        z_top)
         s.set_intruder(chain, slots)
         s.dt = min(s.dt, s.safety * critical_time_step(s)[0])
+    if active_zone:
+        az = active_zone
+        if not (0.0 < az["freeze_fraction"] <= az["wake_fraction"]):
+            raise ConfigError(
+                f"penetration.active_zone: freeze_fraction = {az['freeze_fraction']} must be "
+                f"> 0 and <= wake_fraction = {az['wake_fraction']} (a grain must not wake at "
+                f"a speed it is frozen at)")
+        radius = max(az["per_root"] * d_root, az["per_d50"] * d50)
+        if not radius > 0.0:
+            raise ConfigError("penetration.active_zone: per_root and per_d50 are both 0: "
+                              "the zone around the tip would be empty")
+        s.set_active_zone(radius, az["freeze_fraction"] * velocity,
+                          az["wake_fraction"] * velocity, az["every"])
+    else:
+        s.set_active_zone(None, 0, 0, 0)
     if walls == "fixed":
         s.walls.fix()
     elif walls == "servo":
@@ -133,6 +151,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         rec["shaft_contacts"].append(s.acc[A_NSHAFT] / nacc)
         rec["kinetic_energy"].append(dg.kinetic_energy(s))
         rec["max_overlap"].append(float(s.info[0]))
+        rec["frozen_fraction"].append(s.frozen_fraction)
         rec["wall_stress"].append(dg.wall_stresses(s).copy())
         f = tip_contact_forces(s)
         tip_forces.append(f)
@@ -160,5 +179,6 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
         representation=representation, dt=s.dt, density_scale=density_scale,
-        safety=s.safety,
+        safety=s.safety, active_zone=bool(active_zone),
+        mean_frozen_fraction=float(rec["frozen_fraction"].mean()),
         inertial_number=inertial_number(velocity, d_root, d50, s.density, pressure))

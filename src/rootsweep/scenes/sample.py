@@ -22,6 +22,7 @@ from ..dem.intruder import intruder_gap, make_intruder
 from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Walls
 from .cloud import lattice_cloud, psd_radii
 from .compaction import is_equilibrated
+from .refinement import refined_counts, refined_cloud
 
 
 def law_from(cfg_contact, phi_c_deg=None):
@@ -46,6 +47,8 @@ def intruder_volume(smp):
 
 def grain_count(smp):
     """Number of grains that fill the chamber (less the intruder) at the target porosity."""
+    if smp.get("refinement"):
+        return int(refined_counts(smp, intruder_volume(smp))[2].sum())
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
     v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
@@ -63,10 +66,20 @@ def intruder_params(smp, centre):
 def loose_cloud(smp):
     """A non-overlapping cloud filling a box larger than the chamber; with an intruder,
     the grains that would overlap it are left out (it sits at the centre of the box)."""
-    n = grain_count(smp)
     rng = np.random.default_rng(smp["seed"])
-    rad = psd_radii(n, smp["psd"], smp["D50"], rng)
     intr = None
+    if smp.get("refinement"):
+        # graded grains, coarser away from the axis (refinement.py); the intruder axis
+        # runs through the centre of the box
+        pos, rad, _, side = refined_cloud(smp, intruder_volume(smp), rng)
+        if smp.get("intruder"):
+            intr = intruder_params(smp, np.full(3, 0.5 * side))
+            free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
+                             for p, r in zip(pos, rad)])
+            pos, rad = pos[free], rad[free]
+        return pos, rad, side, intr
+    n = grain_count(smp)
+    rad = psd_radii(n, smp["psd"], smp["D50"], rng)
     if smp.get("intruder"):
         # enlarge the cloud by the intruder's share, then cut the intruder out of it
         pos, side = lattice_cloud(rad, rng)

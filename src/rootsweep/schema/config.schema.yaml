@@ -57,6 +57,17 @@ properties:
           ratio: {type: number, exclusiveMinimum: 0, description: D_root / D50}
           half_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0, description: "half the aperture, the paper's aperture being 60 deg"}
         required: [ratio]
+      refinement:
+        description: "particle refinement (scenes/refinement.py): the PSD within R_ref = max(per_root D_root, per_d50 D50) of the intruder axis, coaxial shells of coarser grains beyond (scale min(factor^k, max_scale), each shell `layers` of its grain diameters thick, every shell at the target porosity); null: one grain size everywhere"
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        properties:
+          per_root: {type: number, minimum: 0, default: 1.0, description: "refinement radius in D_root"}
+          per_d50: {type: number, minimum: 0, default: 5.0, description: "refinement radius in D50"}
+          factor: {type: number, exclusiveMinimum: 1, maximum: 4, default: 1.5, description: "grain scale ratio between successive shells"}
+          max_scale: {type: number, minimum: 1, maximum: 20, default: 4.0, description: "largest grain scale (of D50)"}
+          layers: {type: number, minimum: 3, maximum: 100, default: 6, description: "thickness of each shell in its own grain diameters"}
       triaxial:
         type: object
         additionalProperties: false
@@ -79,6 +90,17 @@ properties:
       chain_spacing: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25, description: "sphere_chain: distance between chain-sphere centres, a fraction of D_root"}
       depth_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "penetration depth as a fraction of the distance from the start (chamber centre) to the bottom wall"}
       record_every: {type: integer, minimum: 1, default: 200}
+      active_zone:
+        description: "freeze grains far from the tip (dem/simulate.py): grains farther than max(per_root D_root, per_d50 D50) from the apex and slower than freeze_fraction x velocity stop being integrated; they wake when a neighbour is faster than wake_fraction x velocity, when they touch the intruder, or when the tip comes near (checked every `every` steps); null: every grain integrated"
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        properties:
+          per_root: {type: number, minimum: 0, default: 1.5}
+          per_d50: {type: number, minimum: 0, default: 4.0}
+          freeze_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
+          wake_fraction: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.03}
+          every: {type: integer, minimum: 1, maximum: 100000, default: 50}
       walls: {type: string, enum: [fixed, servo], default: fixed}
       max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "an overlap deeper than this fraction of the smaller radius (grain-grain, chain sphere) or of the grain radius (walls, cone, analytic shaft) stops the run"}
   bench:

@@ -1,0 +1,112 @@
+"""Particle refinement: the shell layout, the loose cloud, and the neighbour search for the
+wide size range it creates."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rootsweep import config as cfgmod
+from rootsweep.dem.cell_list import brute_force_pairs, build_pairs, cell_grid, cell_order
+from rootsweep.dem.system import ConfigError
+from rootsweep.scenes.refinement import refined_cloud, refined_counts, shell_areas, shell_layout
+from rootsweep.scenes.sample import grain_count, intruder_volume
+
+
+def sample(**refinement):
+    ref = dict(per_root=1.0, per_d50=3.0, factor=1.5, max_scale=3.0, layers=3)
+    ref.update(refinement)
+    return cfgmod.validate({"sample": {"D50": 0.001, "D_chamber": 0.02, "porosity": 0.42,
+                                       "intruder": {"ratio": 2.0}, "refinement": ref}})["sample"]
+
+
+def test_shell_layout():
+    """Shell 0 has radius max(per_root D_root, per_d50 D50) and the PSD scale 1; scales grow
+    by `factor` up to max_scale; each shell is `layers` of its own grain diameters thick;
+    the last shell reaches the chamber's corners."""
+    edges, scales = shell_layout(sample())
+    assert edges[1] == pytest.approx(3e-3)
+    np.testing.assert_allclose(scales[:3], [1.0, 1.5, 2.25])
+    np.testing.assert_allclose(np.diff(edges)[1:-1], 3 * scales[1:-1] * 1e-3)
+    assert scales.max() <= 3.0
+    assert edges[-1] >= 0.01 * math.sqrt(2)
+    assert edges[-2] < 0.01  # every shell starts inside the walls' inscribed circle
+
+
+def test_shell_areas_sum_to_the_cross_section():
+    """Quadrature of the shells' cross-sections: they tile the square (exact), and a disc
+    inside it has area pi r^2 to the quadrature's accuracy (1 / QUAD of the perimeter)."""
+    edges = np.array([0.0, 3e-3, 7e-3, 0.02])
+    a = shell_areas(edges, 0.02)
+    assert a.sum() == pytest.approx(0.02 ** 2, rel=1e-12)
+    assert a[0] == pytest.approx(math.pi * 9e-6, rel=2e-3)
+
+
+def test_every_shell_at_the_target_solid_fraction():
+    """Grains per shell = (1 - porosity) x shell volume / mean grain volume of the shell:
+    the solid volume of each shell's grains is within sampling noise of the target."""
+    smp = sample()
+    edges, scales, counts = refined_counts(smp, intruder_volume(smp))
+    rng = np.random.default_rng(1)
+    _, rad, shell, _ = refined_cloud(smp, intruder_volume(smp), rng)
+    vol = shell_areas(edges, 0.02) * 0.02
+    vol[0] -= intruder_volume(smp)
+    for k in range(len(scales)):
+        solid = np.sum(4.0 / 3.0 * math.pi * rad[shell == k] ** 3)
+        n = np.count_nonzero(shell == k)
+        assert n == counts[k]
+        # the PSD's volume has a relative spread of ~0.6 per grain: 4 / sqrt(n) bounds it
+        assert solid / vol[k] == pytest.approx(0.58, rel=4 * 0.6 / math.sqrt(n) + 1e-3)
+    assert grain_count(smp) == counts.sum()
+    plain = dict(smp, refinement=None)
+    assert grain_count(smp) < 0.6 * grain_count(plain)
+
+
+def test_cloud_has_no_overlaps_and_grains_sit_in_their_shells():
+    smp = sample()
+    rng = np.random.default_rng(2)
+    pos, rad, shell, side = refined_cloud(smp, intruder_volume(smp), rng)
+    i, j = brute_force_pairs(pos, rad, 0.0)
+    assert len(i) == 0  # no two grains touch
+    assert np.all(pos - rad[:, None] >= 0) and np.all(pos + rad[:, None] <= side)
+    edges, scales = shell_layout(smp)
+    e = edges * side / 0.02
+    rho = np.hypot(pos[:, 0] - side / 2, pos[:, 1] - side / 2)
+    outer = shell > 0
+    assert np.all(rho[outer] - rad[outer] >= e[shell[outer]] - 1e-12)
+    assert np.all(rho + rad <= e[shell + 1] + 1e-12)
+    d = 2 * rad / 1e-3
+    for k, s in enumerate(scales):
+        assert d[shell == k].max() <= 1.3 * s + 1e-9 and d[shell == k].min() >= 0.7 * s - 1e-9
+
+
+def test_neighbour_list_of_a_refined_packing_matches_brute_force():
+    """Grains 1 to 3 x D50 (cells sized by the small grains, each grain scanning as many
+    cells as its reach needs) against the O(N^2) pair list."""
+    smp = sample()
+    rng = np.random.default_rng(3)
+    pos, rad, _, side = refined_cloud(smp, intruder_volume(smp), rng)
+    # squeeze the cloud so that grains come close (skin 0.5 mm: many pairs, across shells)
+    pos = pos * 0.75
+    rad = rad.copy()
+    skin = 5e-4
+    lo, size, ncell = cell_grid(pos, rad, skin, 8)
+    assert size.min() < 2 * rad.max() + skin  # cells smaller than the largest cut-off
+    order, start = cell_order(pos, lo, size, ncell)
+    ps, rs = np.ascontiguousarray(pos[order]), np.ascontiguousarray(rad[order])
+    row, pj = build_pairs(ps, rs, skin, lo, size, ncell, start, np.arange(len(rs)))
+    got = {(a, b) for a in range(len(rs)) for b in pj[row[a]:row[a + 1]]}
+    bi, bj = brute_force_pairs(ps, rs, skin)
+    assert got == set(zip(bi.tolist(), bj.tolist()))
+    assert len(got) > len(rs)  # a meaningful number of pairs
+    big = rs > 1.2e-3
+    assert any(big[a] != big[b] for a, b in got)  # pairs across shells are found
+
+
+def test_bad_refinement_input():
+    with pytest.raises(ConfigError, match="intruder radius"):
+        shell_layout(sample(per_root=0.1, per_d50=0.5))
+    with pytest.raises(ConfigError, match="reaches the chamber walls"):
+        shell_layout(sample(per_d50=15.0))
+    with pytest.raises(ConfigError, match="factor"):
+        sample(factor=1.0)
