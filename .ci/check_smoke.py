@@ -43,6 +43,14 @@ def main():
         check_units(ds, "speed_vs_error.h5")
         assert (ds["role"].values == "reference").sum() >= 1
         assert np.all(np.isfinite(ds["relative_error"].values))
+        lev = ds["lever"].values
+        assert "refinement" in lev and "active_zone" in lev, "levers missing from the smoke"
+        az = ds["frozen_fraction"].values[lev == "active_zone"]
+        assert np.all(az > 0), "the active zone froze no grain"
+        n, ratio, role = ds["particles"].values, ds["ratio"].values, ds["role"].values
+        for k in np.flatnonzero(lev == "refinement"):
+            ref = n[(role == "reference") & (ratio == ratio[k])]
+            assert n[k] < ref.min(), f"the refined packing at {ratio[k]} is not smaller"
     for fig in glob.glob("results/figures/*.png"):
         assert open(fig, "rb").read(8) == b"\x89PNG\r\n\x1a\n", fig
     assert len(glob.glob("results/figures/*.png")) >= 6

@@ -43,6 +43,13 @@ speed_vs_error:
     density_scale: [4.0, 16.0]
     representation: [sphere_chain]
     chamber_scale: [1.3]
+    # value: the chamber scale the lever runs at (x the profile's chamber); at 2 it is
+    # compared with the plain run of the 2x chamber (a step towards the paper's sizes)
+    refinement: [1.0, 2.0]
+    active_zone: [1.0, 2.0]
+    "refinement+active_zone": [2.0]
+  refinement: {per_root: 1.0, per_d50: 3.0, factor: 1.5, max_scale: 3.0, layers: 4}
+  active_zone: {per_root: 1.5, per_d50: 4.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}
 bench:
   particles: [20000, 50000]
   steps: 500

@@ -36,3 +36,5 @@ speed_vs_error:
     density_scale: [4.0, 16.0]
     representation: [sphere_chain]
     chamber_scale: [0.5]
+  refinement: {per_root: 1.0, per_d50: 3.0, factor: 1.5, max_scale: 4.0, layers: 4}
+  active_zone: {per_root: 1.5, per_d50: 4.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}

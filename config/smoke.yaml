@@ -38,4 +38,8 @@ speed_vs_error:
     safety: [0.8]
     velocity: [2.0]
     density_scale: [10.0]
+    refinement: [1.0]
+    active_zone: [1.0]
+  refinement: {per_root: 1.0, per_d50: 2.5, factor: 1.5, max_scale: 2.0, layers: 3}
+  active_zone: {per_root: 1.0, per_d50: 2.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}
     representation: [sphere_chain]

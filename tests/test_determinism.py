@@ -77,3 +77,41 @@ def test_restart_is_bit_identical(dense_frictional):
     b.run(600)
     assert a.rebuilds > 1 and b.rebuilds > 1
     assert b.state_sha256() == a.state_sha256()
+
+
+ZONE_SCRIPT = r"""
+import sys, numpy as np
+from rootsweep.dem.intruder import intruder_gap, make_intruder
+from rootsweep.dem.system import System, Walls
+z = np.load(sys.argv[1])
+w = z["walls"].copy()
+c = 0.5 * (w[0::2] + w[1::2])
+intr = make_intruder(c[:2], c[2], 2e-3, 30.0, w[5] + 0.01)
+keep = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0 for p, r in zip(z["pos"], z["rad"])])
+s = System(z["pos"][keep], z["rad"][keep], walls=Walls(pos=w), intruder=intr)
+s.walls.fix()
+s.intr[7] = -1.0  # the tip moves down at 1 m/s (push: the shaft too)
+s.intr[8] = -1.0
+s.set_active_zone(2e-3, 0.01, 0.03, 20)
+s.run(1500)
+import numba
+print(numba.get_num_threads(), s.rebuilds, int(s.frozen.sum()), s.state_sha256())
+"""
+
+
+def test_active_zone_bit_identical_for_1_and_2_threads(dense_frictional, tmp_path):
+    """An intruder pushed into the packing with the active zone on (grains freezing and
+    waking, pairs of frozen grains skipped): the same state for 1 and 2 threads."""
+    d = dense_frictional
+    f = tmp_path / "state.npz"
+    np.savez(f, pos=d["pos"], rad=d["rad"], walls=d["walls"])
+    out = {}
+    for t in ("1", "2"):
+        env = dict(os.environ, NUMBA_NUM_THREADS=t)
+        r = subprocess.run([sys.executable, "-c", ZONE_SCRIPT, str(f)], env=env, check=True,
+                           capture_output=True, text=True)
+        threads, rebuilds, frozen, sha = r.stdout.split()
+        assert threads == t
+        out[t] = (int(rebuilds), int(frozen), sha)
+    assert out["1"][1] > 0  # some grains are frozen at the end
+    assert out["1"] == out["2"]

@@ -104,8 +104,8 @@ def test_neighbour_list_of_a_refined_packing_matches_brute_force():
 
 
 def test_bad_refinement_input():
-    with pytest.raises(ConfigError, match="intruder radius"):
-        shell_layout(sample(per_root=0.1, per_d50=0.5))
+    # a radius inside the shaft is raised to the shaft + 2 D50
+    assert shell_layout(sample(per_root=0.1, per_d50=0.5))[0][1] == pytest.approx(3e-3)
     with pytest.raises(ConfigError, match="reaches the chamber walls"):
         shell_layout(sample(per_d50=15.0))
     with pytest.raises(ConfigError, match="factor"):

@@ -24,10 +24,21 @@ def _numba_cache_dir():
 
 
 os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()
+# Threading layer: OpenMP first. With TBB (Numba's first choice when installed) the time of
+# the two parallel loops per step grew 30-fold within 20,000 steps of a 2,231-grain packing
+# (0.35 s -> 9 s per 2,000 steps, nothing moving), while OpenMP stayed flat at 0.17 s and is
+# also 13 % faster on the 20,000-grain bench (7.7 M vs 6.8 M particle-steps/s, same run).
+# The results do not depend on the layer (no atomics, fixed reduction order). An explicit
+# NUMBA_THREADING_LAYER or _PRIORITY in the environment wins.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp tbb workqueue")
 try:  # numba imported already: point its config at the same folder
     import sys as _sys
     if "numba" in _sys.modules:
         from numba.core import config as _cfg
         _cfg.CACHE_DIR = os.environ["NUMBA_CACHE_DIR"]
+        if "NUMBA_THREADING_LAYER" not in os.environ:
+            _cfg.THREADING_LAYER_PRIORITY = os.environ[
+                "NUMBA_THREADING_LAYER_PRIORITY"].split()
 except Exception:  # pragma: no cover
     pass

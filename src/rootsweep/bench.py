@@ -153,16 +153,34 @@ def bench_packing(n, seed=0, progress=None):
     return _load(path), False
 
 
-def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3):
+def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
+              eta_r=None, free_top=False, switches=True):
     """Time `steps` steps of the dense packing `repeat` times in a row (the trajectory
     goes on) and keep the fastest: the machine is shared, and the minimum of repeats is the
-    least disturbed measurement (as timeit does). Returns the result dict."""
+    least disturbed measurement (as timeit does). Returns the result dict.
+
+    Physics switches (issue 6): eta_r sets the rolling coefficient of the run (0: the scene
+    needs no rolling spring); free_top lifts the top wall away from the grains (fixed, out
+    of reach: a free surface); switches=False runs the rolling kernel and every present
+    wall for every grain anyway (the reference the switches are measured against: the
+    state must come out bit-identical)."""
+    import dataclasses
+
     import numba
     if threads is not None:
         numba.set_num_threads(int(threads))
     compile_s, cache_state = _compile_probe()
     system, cached = bench_packing(particles, seed, progress)
     system.walls.servo(PRESSURE)
+    if eta_r is not None:
+        system.law = dataclasses.replace(system.law, eta_r=float(eta_r))
+        system.rolling = system.law.rolling
+    if free_top:
+        system.walls.fix([5])
+        system.walls.pos[5] = float((system.pos[:, 2] + system.rad).max()) + 2 * system.skin
+    if not switches:
+        system.rolling = system.law.alpha_r > 0.0 and system.law.alpha_s > 0.0
+        system.skip_unreached_walls = False
     system.run(1)  # touch every array once (page faults) before timing
     walls = []
     for _ in range(max(1, int(repeat))):
@@ -189,6 +207,9 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3):
         "_rebuilds": int(system.rebuilds),
         "_all_wall_s": walls,
         "_cores": os.cpu_count(),
+        "_switches": (f"{'on' if switches else 'off'} (rolling kernel "
+                      f"{'on' if system.rolling else 'off'}, walls computed: "
+                      f"{int(system.wall_on.sum())} of 6)"),
     }
 
 
@@ -213,6 +234,7 @@ def format_text(r):
         f"JIT compile            {r['compile_s']:.2f} s ({r['_compile']})",
         f"threads                {r['threads']} (cores: {r['_cores']})",
         f"peak RSS               {r['peak_rss_mb']:.0f} MB",
+        f"physics switches       {r['_switches']}",
         f"packing                {'from cache' if r['_packing_cached'] else 'built now'}",
         f"neighbour rebuilds     {r['_rebuilds']}",
         f"state sha256           {r['state_sha256']}",

@@ -18,6 +18,32 @@ def _positive_int(name, lo=1, hi=None):
     return parse
 
 
+def _positive_float(name):
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"--{name} must be a number, got {text!r}")
+        if not 0.0 < v < float("inf"):
+            raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range "
+                                             f"(0, inf)")
+        return v
+    return parse
+
+
+def _nonnegative_float(name):
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"--{name} must be a number, got {text!r}")
+        if not v >= 0.0 or v == float("inf"):
+            raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range "
+                                             f"[0, inf)")
+        return v
+    return parse
+
+
 def _bench(args):
     from .bench import format_json, format_text, run_bench
     progress = None
@@ -28,7 +54,8 @@ def _bench(args):
             print(f"  building packing: step {system.steps}, wall stress "
                   f"{sig.mean() / 1e3:.1f} kPa, unbalanced {ub:.3f}", file=sys.stderr)
     r = run_bench(args.particles, args.steps, threads=args.threads, seed=args.seed,
-                  progress=progress, repeat=args.repeat)
+                  progress=progress, repeat=args.repeat, eta_r=args.eta_r,
+                  free_top=args.free_top, switches=not args.no_switches)
     print(format_json(r) if args.json else format_text(r))
     return 0
 
@@ -228,7 +255,14 @@ def _estimate(args):
     from .estimate import estimate
     with open(args.config) as f:
         cfg = yaml.safe_load(f)
-    rows = estimate(cfg, args.rate)
+    if args.chamber_scale != 1.0:
+        # the profile's chambers, every one enlarged by the factor (towards the paper's)
+        c = cfg["chamber"]
+        c["per_root"] *= args.chamber_scale
+        c["per_d50"] *= args.chamber_scale
+        cfg["sensitivity"]["chamber_per_root"] = [k * args.chamber_scale for k in
+                                                 cfg["sensitivity"]["chamber_per_root"]]
+    rows = estimate(cfg, args.rate, levers=args.levers)
     total = 0.0
     by_stage = {}
     print(f"| stage | case | grains | core-hours |\n|---|---|---|---|")
@@ -237,8 +271,8 @@ def _estimate(args):
         by_stage[stage] = by_stage.get(stage, 0.0) + ch
         total += ch
     for stage, ch in by_stage.items():
-        print(f"| **{stage}** | all | | **{ch:,.0f}** |")
-    print(f"| **total** | | | **{total:,.0f}** |")
+        print(f"| **{stage}** | all | | **{ch:,.1f}** |")
+    print(f"| **total** | | | **{total:,.1f}** |")
     return 0
 
 
@@ -254,6 +288,13 @@ def build_parser():
     b.add_argument("--repeat", type=_positive_int("repeat", 1, 100), default=3,
                    help="time the S steps this many times in a row, report the fastest")
     b.add_argument("--json", action="store_true", help="one line of JSON")
+    b.add_argument("--eta-r", type=_nonnegative_float("eta-r"), default=None,
+                   help="rolling coefficient of the run (0: no rolling spring needed)")
+    b.add_argument("--free-top", action="store_true",
+                   help="lift the top wall out of reach (a free surface: no grain touches it)")
+    b.add_argument("--no-switches", action="store_true",
+                   help="compute the rolling kernel and every wall even where the scene "
+                        "does not need them (the reference for the physics switches)")
     b.set_defaults(func=_bench)
     c = sub.add_parser("compact", help="loose cloud -> isotropic compaction -> packing HDF5")
     c.add_argument("--config", required=True, help="YAML config with a 'sample' section")
@@ -280,6 +321,11 @@ def build_parser():
     e.add_argument("--config", required=True, help="workflow config (config/paper.yaml)")
     e.add_argument("--rate", type=float, default=2.0e6,
                    help="particle-steps per core-second (default 2.0e6, measured)")
+    e.add_argument("--levers", action="store_true",
+                   help="with the profile's particle refinement and active zone "
+                        "(speed_vs_error.refinement / active_zone)")
+    e.add_argument("--chamber-scale", type=_positive_float("chamber-scale"), default=1.0,
+                   help="multiply every chamber of the profile by this factor")
     e.set_defaults(func=_estimate)
     return p
 

@@ -8,6 +8,11 @@ from rootsweep.workflow import fmt
 # the package's own schema checks the sample and penetration sections at once (key + range)
 validate_sections({"sample": copy.deepcopy(config["sample"]),
                    "penetration": copy.deepcopy(config["penetration"])})
+_sve = config.get("speed_vs_error", {})
+validate_sections({"sample": dict(copy.deepcopy(config["sample"]),
+                                  refinement=copy.deepcopy(_sve.get("refinement"))),
+                   "penetration": dict(copy.deepcopy(config["penetration"]),
+                                       active_zone=copy.deepcopy(_sve.get("active_zone")))})
 
 D50 = float(config["sample"].get("D50", 0.001))
 THREADS = config["threads"]
@@ -120,14 +125,28 @@ def sve_settings():
                     # value: the chamber scale it runs at (1: the profile's chamber); at a
                     # scale != 1 the comparison is with the plain run of the same chamber
                     cdl = v * cd
+                    if "refinement" in lever:
+                        rf = SVE["refinement"]
+                        r_ref = max(rf.get("per_root", 1.0) * ratio, rf.get("per_d50", 5.0),
+                                    0.5 * ratio + 2.0)
+                        if r_ref >= 0.5 * cdl:
+                            refused.append(dict(ratio=ratio, lever=lever, value=v,
+                                                why=f"refinement radius {r_ref:.3g} D50 "
+                                                    f"reaches the walls of a {cdl:.4g} D50 "
+                                                    f"chamber"))
+                            continue
                     kw["lev"] = {"refinement": "pr", "active_zone": "az",
                                  "refinement+active_zone": "praz"}[lever]
                     if v != 1.0:
-                        plain = run_path("growth", ratio, cdl, **base)
+                        # the enlarged chamber at the profile's own settings (4x cheaper than
+                        # the reference's), lever off and on: the difference is the lever's
+                        prof = dict(velocity=V0, rep=REP, safety=SAFETY, mscale=MSCALE)
+                        plain = run_path("growth", ratio, cdl, **prof)
                         entries.append(dict(ratio=ratio, lever="chamber_scale", value=v,
                                             role="lever", path=plain))
                         entries.append(dict(ratio=ratio, lever=lever, value=v, role="lever",
-                                            path=run_path("growth", ratio, cdl, **kw),
+                                            path=run_path("growth", ratio, cdl, **prof,
+                                                          lev=kw["lev"]),
                                             baseline=plain))
                         continue
                 else:

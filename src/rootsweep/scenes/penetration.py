@@ -131,7 +131,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     area = math.pi * d_root ** 2 / 4.0
     nsteps_total = int(math.ceil(depth / (velocity * s.dt)))
     rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
-                           "shaft_contacts", "kinetic_energy", "max_overlap")}
+                           "shaft_contacts", "kinetic_energy", "max_overlap", "frozen_fraction")}
     rec["wall_stress"] = []
     tip_forces, tip_time = [], []
     t0 = time.perf_counter()

@@ -4,7 +4,8 @@ The trick of DEM cone-penetration studies (e.g. the scaled zones of Arroyo et al
 Ciantia et al. 2016): only the soil the tip disturbs needs grains of the true size. The
 chamber is divided into coaxial cylindrical shells about the intruder axis:
 
-* shell 0, radius R_ref = max(per_root x D_root, per_d50 x D50): the PSD as given;
+* shell 0, radius R_ref = max(per_root x D_root, per_d50 x D50, D_root / 2 + 2 D50): the
+  PSD as given (at least two true-size grains between the shaft and the coarse grains);
 * shell k >= 1: the same PSD shape scaled by min(factor^k, max_scale); each shell is
   ``layers`` of its own grain diameters thick (a constant count of grain layers per shell),
   a new shell starts only inside the circle inscribed in the walls, and the last shell
@@ -38,12 +39,8 @@ def shell_layout(smp):
     d50 = smp["D50"]
     it = smp.get("intruder") or {}
     d_root = it.get("ratio", 0.0) * d50
-    r_ref = max(ref["per_root"] * d_root, ref["per_d50"] * d50)
-    if it and r_ref < 0.5 * d_root + 2.0 * d50:
-        raise ConfigError(
-            f"sample.refinement: the refinement radius {r_ref:.4g} m must exceed the "
-            f"intruder radius + 2 D50 = {0.5 * d_root + 2 * d50:.4g} m (grains of the "
-            f"true size around the tip); raise refinement.per_root or per_d50")
+    # at least two true-size grains between the shaft and the first coarse shell
+    r_ref = max(ref["per_root"] * d_root, ref["per_d50"] * d50, 0.5 * d_root + 2.0 * d50)
     half = 0.5 * smp["D_chamber"]
     if r_ref >= half:
         raise ConfigError(

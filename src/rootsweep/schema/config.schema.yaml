@@ -58,7 +58,7 @@ properties:
           half_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0, description: "half the aperture, the paper's aperture being 60 deg"}
         required: [ratio]
       refinement:
-        description: "particle refinement (scenes/refinement.py): the PSD within R_ref = max(per_root D_root, per_d50 D50) of the intruder axis, coaxial shells of coarser grains beyond (scale min(factor^k, max_scale), each shell `layers` of its grain diameters thick, every shell at the target porosity); null: one grain size everywhere"
+        description: "particle refinement (scenes/refinement.py): the PSD within R_ref = max(per_root D_root, per_d50 D50, D_root/2 + 2 D50) of the intruder axis, coaxial shells of coarser grains beyond (scale min(factor^k, max_scale), each shell `layers` of its grain diameters thick, every shell at the target porosity); null: one grain size everywhere"
         type: [object, "null"]
         default: null
         additionalProperties: false
