@@ -43,6 +43,7 @@ speed_vs_error:
     density_scale: [4.0, 16.0]
     representation: [sphere_chain]
     chamber_scale: [1.3]
+    seed: [2]
     # value: the chamber scale the lever runs at (x the profile's chamber); at 2 it is
     # compared with the plain run of the 2x chamber (a step towards the paper's sizes)
     refinement: [1.0, 2.0]

@@ -69,6 +69,7 @@ properties:
           chamber_scale: {type: array, items: {type: number, exclusiveMinimum: 0.3, maximum: 5}, description: "D_chamber = value x the profile's chamber at that ratio"}
           refinement: {type: array, items: {type: number, minimum: 1, maximum: 5}, description: "particle refinement (speed_vs_error.refinement) in a chamber value x the profile's; at value > 1 compared with the plain run of that chamber"}
           active_zone: {type: array, items: {type: number, minimum: 1, maximum: 5}, description: "active zone (speed_vs_error.active_zone), chamber scale as for refinement"}
+          seed: {type: array, items: {type: integer, minimum: 0}, description: "the packing from another random cloud (sample.seed): the realization spread, the noise floor of the levers that change the packing"}
           "refinement+active_zone": {type: array, items: {type: number, minimum: 1, maximum: 5}, description: "both levers at once, chamber scale as for refinement"}
       refinement: {type: object, description: "sample.refinement section of the refined packings (package schema)"}
       active_zone: {type: object, description: "penetration.active_zone section of the active-zone runs (package schema)"}

@@ -29,7 +29,7 @@ def test_refined_grain_count_is_the_samples():
 def test_active_grains_is_the_zone_sphere():
     cfg = paper()
     az = cfg["speed_vs_error"]["active_zone"]
-    r = 1.5 * max(az["per_root"] * 6.8e-3, az["per_d50"] * 1e-3)
+    r = 2.1 * max(az["per_root"] * 6.8e-3, az["per_d50"] * 1e-3)
     v = 4 / 3 * math.pi * r ** 3 * (1 - 0.39)
     n = active_grains(6.8, cfg, 1e9)
     assert n == pytest.approx(v / (4 / 3 * math.pi * (0.65 ** 4 - 0.35 ** 4) / 1.2 * 1e-9))

@@ -177,7 +177,7 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
         system.rolling = system.law.rolling
     if free_top:
         system.walls.fix([5])
-        system.walls.pos[5] = float((system.pos[:, 2] + system.rad).max()) + 2 * system.skin
+        system.walls.pos[5] = float((system.pos[:, 2] + system.rad).max()) + 20 * system.skin
     if not switches:
         system.rolling = system.law.alpha_r > 0.0 and system.law.alpha_s > 0.0
         system.skip_unreached_walls = False

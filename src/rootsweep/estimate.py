@@ -21,8 +21,8 @@ FROZEN_COST and ZONE_REACH are measured on the default profile's active-zone run
 
 import math
 
-FROZEN_COST = 0.35  # cost of a frozen grain / an active one (row scan, walls, intruder)
-ZONE_REACH = 1.5    # active grains: within ZONE_REACH x the zone radius of the tip
+FROZEN_COST = 0.4   # cost of a frozen grain / an active one (row scan, walls, intruder)
+ZONE_REACH = 2.1   # active grains: within ZONE_REACH x the zone radius of the tip
 
 DT_REF = 2.0e-7  # s, safety 0.5, D50 = 1 mm, Table I law (measured: 1.96e-7 - 2.07e-7)
 COMPACTION_STEPS = 150_000  # median of the default profile's compactions

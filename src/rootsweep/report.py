@@ -247,9 +247,13 @@ def bench_rows(bench_records, ds):
 
 def speed_vs_error_rows(path):
     ds = store.read(path)
-    levers = [c for c in ds.coords if c != "setting"]
+    levers = [c for c in ds.coords if c not in ("setting", "compared_with")]
+    cols = ["particles", "frozen_fraction"]
+    cols = [c for c in cols if c in ds]
     header = ["setting"] + levers + ["wall time [s]", "speed-up", "particle-steps/s",
-                                     "inertial number", "error of the steady pressure"]
+                                     "inertial number", "error of the steady pressure"] + \
+        [{"particles": "grains", "frozen_fraction": "frozen (mean)"}[c] for c in cols] + \
+        (["compared with"] if "compared_with" in ds.coords else [])
     rows = []
     for k in range(ds.sizes["setting"]):
         sub = ds.isel(setting=k)
@@ -261,7 +265,11 @@ def speed_vs_error_rows(path):
                        _fmt(float(sub["inertial_number"]), 2)
                        if "inertial_number" in sub else "n/a",
                        f"{_fmt(100 * float(sub['relative_error']), 3)} ± "
-                       f"{_fmt(100 * float(sub['relative_error_sem']), 2)} %"])
+                       f"{_fmt(100 * float(sub['relative_error_sem']), 2)} %"]
+                    + [(f"{int(sub[c]):,}" if c == "particles" else
+                        f"{100 * float(sub[c]):.0f} %") for c in cols]
+                    + ([Path(str(sub["compared_with"].values)).stem]
+                       if "compared_with" in ds.coords else []))
     return header, rows
 
 
@@ -315,7 +323,11 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "One lever changed at a time from a reference run at the finest setting "
                   "(role `reference`); `default` is the default profile's own run, so its "
                   "error is what the reproduction's settings cost. Errors are of the steady "
-                  "tip pressure, with the standard errors of both steady means propagated.", "",
+                  "tip pressure, with the standard errors of both steady means propagated. "
+                  "For refinement / active_zone the value is the chamber scale they run at "
+                  "(x the profile's chamber): at 1 they are compared with the reference, at 2 "
+                  "with the plain run of the same enlarged chamber at the profile's own "
+                  "settings (column `compared with`).", "",
                   _table(header, rows), ""]
         if sve.attrs.get("refused"):
             parts += [f"Not admitted: {sve.attrs['refused']}.", ""]

@@ -121,6 +121,8 @@ def sve_settings():
                     kw["rep"] = v
                 elif lever == "chamber_scale":
                     cdl = v * cd  # the profile's chamber, enlarged (or shrunk) by v
+                elif lever == "seed":
+                    kw["lev"] = f"sd{int(v)}"  # another realization of the same packing
                 elif lever in ("refinement", "active_zone", "refinement+active_zone"):
                     # value: the chamber scale it runs at (1: the profile's chamber); at a
                     # scale != 1 the comparison is with the plain run of the same chamber
@@ -173,7 +175,7 @@ def all_benchmarks(wildcards):
     stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
     names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
     packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
-                    .replace("_az", "") for s in stems})
+                    .replace("_az", "").replace("_sd", "_seed") for s in stems})
     names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
     cd = fmt(config["triaxial"]["chamber_per_d50"])
     names += [f"results/benchmarks/compact_plain_c{cd}.tsv", f"results/benchmarks/triaxial_c{cd}.tsv",

@@ -51,6 +51,32 @@ rule compact_intruder_refined:
         "../scripts/compact.py"
 
 
+rule compact_intruder_seed:
+    """The same packing from another random cloud (sample.seed = {seed}): the spread between
+    realizations, the noise floor of every lever that changes the packing."""
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/packings/intruder_r{ratio}_c{cd50}_seed{seed}.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
+        seed=r"[0-9]+",
+    log:
+        "results/logs/compact_intruder_r{ratio}_c{cd50}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_seed{seed}.tsv"
+    params:
+        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
+                              intruder={"ratio": float(w.ratio)}, seed=int(w.seed)),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=2000,
+    script:
+        "../scripts/compact.py"
+
+
 rule compact_plain:
     input:
         warm=rules.numba_warm.output,

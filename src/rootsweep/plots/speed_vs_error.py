@@ -1,12 +1,17 @@
 """Speed against error: wall time vs relative error of the steady pressure, per lever."""
 
 import numpy as np
+from matplotlib.ticker import FuncFormatter, NullFormatter
 
 from ._common import new_figure, note, read, save
 
 LEVER_MARKERS = {"safety": "s", "velocity": "^", "density_scale": "D",
                  "representation": "P", "chamber_scale": "v", "default": "o",
-                 "reference": "*"}
+                 "reference": "*", "refinement": "h", "active_zone": "X",
+                 "refinement+active_zone": "p"}
+
+
+CHAMBER_VALUED = ("chamber_scale", "refinement", "active_zone", "refinement+active_zone")
 
 
 def fig_speed_vs_error(path, out):
@@ -34,12 +39,15 @@ def fig_speed_vs_error(path, out):
             if role == "lever":
                 for t, e, v in zip(s["wall_seconds"].values, s["relative_error"].values,
                                    s["value"].values):
-                    ax.annotate(str(v), (t, 100 * e), fontsize=6, xytext=(3, 3),
+                    tag = (f"x{float(v):g} chamber" if lever in CHAMBER_VALUED else str(v))
+                    ax.annotate(tag, (t, 100 * e), fontsize=6, xytext=(3, 3),
                                 textcoords="offset points")
         ax.axhline(0.0, color="0.6", lw=0.8)
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel("error of the steady pressure [%]")
         ax.set_title(f"$D_{{root}}/D_{{50}}$ = {ratio:g}", fontsize=9)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=6, ncol=2, framealpha=0.5)
     return save(fig, out)
