@@ -46,7 +46,8 @@ def main():
         lev = ds["lever"].values
         assert "refinement" in lev and "active_zone" in lev, "levers missing from the smoke"
         az = ds["frozen_fraction"].values[lev == "active_zone"]
-        assert np.all(az > 0), "the active zone froze no grain"
+        # a tip of 3 D50 in a 7 D50 chamber moves every grain; the thin tip leaves most still
+        assert az.max() > 0, "the active zone froze no grain in any run"
         n, ratio, role = ds["particles"].values, ds["ratio"].values, ds["role"].values
         for k in np.flatnonzero(lev == "refinement"):
             ref = n[(role == "reference") & (ratio == ratio[k])]

@@ -40,6 +40,6 @@ speed_vs_error:
     density_scale: [10.0]
     refinement: [1.0]
     active_zone: [1.0]
+    representation: [sphere_chain]
   refinement: {per_root: 1.0, per_d50: 2.5, factor: 1.5, max_scale: 2.0, layers: 3}
   active_zone: {per_root: 1.0, per_d50: 2.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}
-    representation: [sphere_chain]
