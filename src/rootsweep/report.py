@@ -245,6 +245,32 @@ def bench_rows(bench_records, ds):
     return rows
 
 
+def _default_levers(sve):
+    """One paragraph: the lever settings of the default profile's run and what they cost."""
+    roles = [str(r) for r in sve["role"].values]
+    files = sve.attrs.get("run_files", [])
+    if isinstance(files, str):  # the store keeps lists as JSON text
+        import json
+        files = json.loads(files)
+    files = list(np.atleast_1d(files))
+    out = []
+    for k, role in enumerate(roles):
+        if role != "default" or k >= len(files) or not Path(str(files[k])).exists():
+            continue
+        a = store.read(str(files[k])).attrs
+        e = 100 * float(sve["relative_error"].values[k])
+        es = 100 * float(sve["relative_error_sem"].values[k])
+        out += [f"**Default profile's levers at D_root/D50 = {float(sve['ratio'].values[k]):g}**: "
+                f"safety {float(a['safety']):g}, velocity {float(a['velocity']):g} m/s, density "
+                f"scale {float(a['density_scale']):g}, representation {a['representation']}, "
+                f"D_chamber = {float(a['D_chamber']) / float(a['D50']):.4g} D50, refinement "
+                f"{'on' if int(a.get('refinement', 0)) else 'off'}, active zone "
+                f"{'on' if int(a.get('active_zone', 0)) else 'off'}, physics switches on; "
+                f"{_fmt(float(sve['speedup'].values[k]), 3)} times faster than the reference, "
+                f"error of the steady pressure {_fmt(e, 3)} ± {_fmt(es, 2)} %.", ""]
+    return out
+
+
 def speed_vs_error_rows(path):
     ds = store.read(path)
     levers = [c for c in ds.coords if c not in ("setting", "compared_with")]
@@ -329,6 +355,7 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "with the plain run of the same enlarged chamber at the profile's own "
                   "settings (column `compared with`).", "",
                   _table(header, rows), ""]
+        parts += _default_levers(sve)
         if sve.attrs.get("refused"):
             parts += [f"Not admitted: {sve.attrs['refused']}.", ""]
     out_md.parent.mkdir(parents=True, exist_ok=True)
