@@ -125,3 +125,18 @@ def test_unreached_fixed_walls_are_skipped_without_changing_the_result():
     assert a.by_id("vel")[0, 0] < 0.0  # it bounced off the x_max wall
     assert seen_a[:, 1].min() == 0 and seen_a[:, 1].max() == 1  # off, then on near it
     assert np.all(seen_b == 1)
+
+
+def test_active_zone_is_refused_with_servo_walls():
+    """Frozen grains would not follow servo walls: refused before any step, naming the keys."""
+    from rootsweep.scenes.penetration import penetrate
+    intr = make_intruder((4e-3, 4e-3), 4e-3, 1e-3, 30.0, 0.1)
+    s = System(np.array([[1e-3, 1e-3, 1e-3]]), [R], law=ContactLaw(), dt=1e-7,
+               walls=Walls.box(0.0, 8e-3), intruder=intr)
+    az = dict(per_root=1.5, per_d50=4.0, freeze_fraction=0.01, wake_fraction=0.03, every=50)
+    with pytest.raises(ConfigError, match="active_zone needs penetration.walls"):
+        penetrate(s, 1e-3, "growth", 1.0, 1e-3, walls="servo", active_zone=az)
+    assert s.steps == 0
+    az_bad = dict(az, freeze_fraction=0.05, wake_fraction=0.01)
+    with pytest.raises(ConfigError, match="freeze_fraction"):
+        penetrate(s, 1e-3, "growth", 1.0, 1e-3, active_zone=az_bad)

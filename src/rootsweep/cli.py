@@ -18,28 +18,16 @@ def _positive_int(name, lo=1, hi=None):
     return parse
 
 
-def _positive_float(name):
+def _float_arg(name, lo_open):
+    """A finite float >= 0 (lo_open: > 0), named in the error."""
     def parse(text):
         try:
             v = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"--{name} must be a number, got {text!r}")
-        if not 0.0 < v < float("inf"):
+        if not (0.0 < v if lo_open else 0.0 <= v) or v == float("inf"):
             raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range "
-                                             f"(0, inf)")
-        return v
-    return parse
-
-
-def _nonnegative_float(name):
-    def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"--{name} must be a number, got {text!r}")
-        if not v >= 0.0 or v == float("inf"):
-            raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range "
-                                             f"[0, inf)")
+                                             f"{'(' if lo_open else '['}0, inf)")
         return v
     return parse
 
@@ -288,7 +276,7 @@ def build_parser():
     b.add_argument("--repeat", type=_positive_int("repeat", 1, 100), default=3,
                    help="time the S steps this many times in a row, report the fastest")
     b.add_argument("--json", action="store_true", help="one line of JSON")
-    b.add_argument("--eta-r", type=_nonnegative_float("eta-r"), default=None,
+    b.add_argument("--eta-r", type=_float_arg("eta-r", False), default=None,
                    help="rolling coefficient of the run (0: no rolling spring needed)")
     b.add_argument("--free-top", action="store_true",
                    help="lift the top wall out of reach (a free surface: no grain touches it)")
@@ -324,7 +312,7 @@ def build_parser():
     e.add_argument("--levers", action="store_true",
                    help="with the profile's particle refinement and active zone "
                         "(speed_vs_error.refinement / active_zone)")
-    e.add_argument("--chamber-scale", type=_positive_float("chamber-scale"), default=1.0,
+    e.add_argument("--chamber-scale", type=_float_arg("chamber-scale", True), default=1.0,
                    help="multiply every chamber of the profile by this factor")
     e.set_defaults(func=_estimate)
     return p

@@ -65,6 +65,11 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         raise ConfigError(f"penetration.mode = {mode!r}: allowed 'growth' or 'push'")
     if not (velocity > 0):
         raise ConfigError(f"penetration.velocity = {velocity}: must be > 0 m/s")
+    if active_zone and walls != "fixed":
+        raise ConfigError(
+            f"penetration.active_zone needs penetration.walls = 'fixed' (got {walls!r}): a "
+            f"frozen grain does not follow a servo wall, which would then press on rigid "
+            f"grains")
     d_root = 2.0 * s.intr[I_R]
     z0 = float(s.intr[I_ZTIP])
     wp = s.walls.pos
