@@ -50,14 +50,13 @@ def grains(ratio, cd50, d50, porosity, spread=0.3):
 def refined_grains(ratio, cd50, cfg):
     """Grains of the refined packing (speed_vs_error.refinement) of this ratio and chamber."""
     from .config import validate
-    from .scenes.refinement import refined_counts
+    from .scenes.refinement import refined_counts, refinement_radius
     smp = dict(cfg["sample"], D_chamber=cd50 * cfg["sample"].get("D50", 0.001),
                intruder={"ratio": ratio},
                refinement=dict(cfg["speed_vs_error"]["refinement"]))
     smp = validate({"sample": smp})["sample"]
     dc = smp["D_chamber"]
-    if max(smp["refinement"]["per_root"] * ratio, smp["refinement"]["per_d50"],
-           0.5 * ratio + 2.0) * smp["D50"] >= 0.5 * dc:
+    if refinement_radius(smp["refinement"], ratio * smp["D50"], smp["D50"]) >= 0.5 * dc:
         return None  # the refinement radius reaches the walls: nothing to refine
     return float(refined_counts(smp, intruder_volume(ratio * smp["D50"], dc))[2].sum())
 

@@ -3,6 +3,7 @@
 import copy
 
 from rootsweep.config import validate as validate_sections
+from rootsweep.scenes.refinement import refinement_radius
 from rootsweep.workflow import fmt
 
 # the package's own schema checks the sample and penetration sections at once (key + range)
@@ -128,9 +129,7 @@ def sve_settings():
                     # scale != 1 the comparison is with the plain run of the same chamber
                     cdl = v * cd
                     if "refinement" in lever:
-                        rf = SVE["refinement"]
-                        r_ref = max(rf.get("per_root", 1.0) * ratio, rf.get("per_d50", 5.0),
-                                    0.5 * ratio + 2.0)
+                        r_ref = refinement_radius(SVE["refinement"], ratio, 1.0)  # in D50
                         if r_ref >= 0.5 * cdl:
                             refused.append(dict(ratio=ratio, lever=lever, value=v,
                                                 why=f"refinement radius {r_ref:.3g} D50 "

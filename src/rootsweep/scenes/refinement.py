@@ -33,14 +33,20 @@ GAP = 0.05     # lattice spacing 2 r_max (1 + GAP), as lattice_cloud
 QUAD = 1200    # points per side of the quadrature of a shell's cross-section
 
 
+def refinement_radius(ref, d_root, d50):
+    """R_ref [m]: max(per_root D_root, per_d50 D50, D_root / 2 + 2 D50) (at least two
+    true-size grains between the shaft and the first coarse shell)."""
+    return max(ref.get("per_root", 1.0) * d_root, ref.get("per_d50", 5.0) * d50,
+               0.5 * d_root + 2.0 * d50)
+
+
 def shell_layout(smp):
     """Radii of the shell boundaries [m, from the axis] and the grain scale of each shell."""
     ref = smp["refinement"]
     d50 = smp["D50"]
     it = smp.get("intruder") or {}
     d_root = it.get("ratio", 0.0) * d50
-    # at least two true-size grains between the shaft and the first coarse shell
-    r_ref = max(ref["per_root"] * d_root, ref["per_d50"] * d50, 0.5 * d_root + 2.0 * d50)
+    r_ref = refinement_radius(ref, d_root, d50)
     half = 0.5 * smp["D_chamber"]
     if r_ref >= half:
         raise ConfigError(
