@@ -20,12 +20,15 @@ def main():
     for p in runs:
         with xr.open_dataset(p, engine="h5netcdf") as ds:
             check_units(ds, p)
-            for k in PROV + ("mode", "ratio", "steady_mean_pressure", "steady_sem_pressure",
+            for k in PROV + ("mode", "ratio", "stop_reason", "max_travel", "seed",
                              "wall_seconds", "particle_steps_per_s", "inertial_number"):
                 assert k in ds.attrs, f"{p}: attribute {k} missing"
+            # raw series only: the steady verdict is the analysis'
+            assert not any(k.startswith("steady_") for k in ds.attrs), f"{p}: steady attrs"
+            assert ds.attrs["stop_reason"] in ("steady", "max_travel")
+            assert ds["depth"].values[-1] <= ds.attrs["max_travel"] * (1 + 1e-9) + \
+                ds.attrs["velocity"] * ds.attrs["dt"] * 200, f"{p}: travelled past max_travel"
             assert np.all(np.isfinite(ds["pressure"].values)), f"{p}: non-finite pressure"
-            assert ds.attrs["steady_mean_pressure"] > 0, f"{p}: steady pressure <= 0"
-            assert ds.attrs["steady_sem_pressure"] >= 0
             assert np.all(np.diff(ds["depth"].values) > 0), f"{p}: depth not increasing"
             assert np.all(ds["tip_contact_force"].values >= 0)
     for p in sorted(glob.glob("results/packings/*.h5")):
@@ -37,8 +40,18 @@ def main():
         check_units(ds, "sweep.h5")
         assert set(ds["mode"].values) >= {"growth", "push"}
         f = ds["mean_force"].sel(mode="growth").values
-        assert np.all(np.isfinite(f)) and np.all(f > 0), "growth forces must be finite, > 0"
-        assert math.isfinite(ds.attrs["fit_small_slope"]) and math.isfinite(ds.attrs["fit_large_slope"])
+        n_ok = ds["n_steady"].sel(mode="growth").values
+        # an entry is a steady mean (finite, > 0) or, where no run passed, NaN
+        assert np.all((n_ok > 0) == np.isfinite(f)) and np.all(f[n_ok > 0] > 0), \
+            "growth entries must be steady means or NaN"
+        assert ds.sizes["run"] == len(set(ds["run_file"].values)) >= 10
+        assert set(ds["steady_reason"].values) <= {"steady", "short window", "trend",
+                                                    "short window, trend"}
+        # seed ensembles below D_root/D50 = 1
+        small = ds["run_ratio"].values < 1.0
+        assert len(set(ds["run_seed"].values[small])) >= 2, "no seed ensemble below 1"
+        assert ds.attrs["runs_total"] == ds.sizes["run"]
+        unsteady = int((~ds["steady"].values.astype(bool)).sum())
     with xr.open_dataset("results/analysis/speed_vs_error.h5", engine="h5netcdf") as ds:
         check_units(ds, "speed_vs_error.h5")
         assert (ds["role"].values == "reference").sum() >= 1
@@ -57,7 +70,9 @@ def main():
     assert len(glob.glob("results/figures/*.png")) >= 6
     text = open("results/report.md").read()
     assert "| quantity | paper | ours | agreement |" in text and "Speed against error" in text
-    print(f"smoke outputs OK: {len(runs)} runs")
+    assert "## Steady state of every run" in text
+    assert (text.count("**not steady**") == unsteady), "unsteady runs not marked in the report"
+    print(f"smoke outputs OK: {len(runs)} runs, {unsteady} of them not steady (marked)")
 
 
 if __name__ == "__main__":

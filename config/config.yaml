@@ -1,7 +1,8 @@
-# Default profile (`snakemake -j2`): the whole study at reduced sizes, under 45 minutes on
-# 2 cores. D50 = 1 mm; D_chamber = max(1.8 D_root, 10 D50) (paper: max(20 D_root, 136 D50)),
-# so 1,000 to 16,000 grains per packing; porosity 0.41 (the paper's 0.39 is not reachable in
-# chambers this small: walls and the intruder loosen the grains next to them).
+# Default profile (`snakemake -j2`): the whole study at reduced sizes, within 60 minutes on
+# 2 cores, every run travelling until its pressure is steady. D50 = 1 mm;
+# D_chamber = max(1.8 D_root, 10 D50) wide (paper: max(20 D_root, 136 D50)), tall enough for
+# the travel; porosity 0.41 (the paper's 0.39 is not reachable in chambers this small: walls
+# and the intruder loosen the grains next to them).
 threads: 2
 sample:
   D50: 0.001
@@ -11,29 +12,47 @@ chamber:
   per_root: 1.8
   per_d50: 10
 penetration:
-  # rigid walls as in the paper. (Servo walls at 100 kPa let the soil of so small a chamber
-  # escape: 0.77 MPa at D_root/D50 = 6.8 against ~20 MPa with fixed walls; at 1.5 D_root the
-  # fixed walls jammed the grains beside a D_root = 10 D50 tip, hence 1.8 D_root.)
-  walls: fixed
-  # the 10 m/s run of the velocity sensitivity (dynamic regime) presses grains by up to
-  # 0.5 R against the fixed walls of this small chamber; 0.75 R is still far from a blow-up
-  max_overlap: 0.75
+  # Constant-stress side walls at the sample pressure, base and top fixed (BC1-like). A
+  # chamber of six rigid walls this small never reaches a steady pressure: the intruder's
+  # volume compresses the whole box (measured at D_root/D50 = 6.8, growth: in a 1.8 D_root
+  # box the side walls climb to 5 MPa and the tip pressure to 53 MPa by 1.6 D_root of
+  # travel, still rising; in a 3 D_root box to 1 MPa and 21 MPa by 0.6 D_root, rising),
+  # while side walls held at 100 kPa give a plateau from 0.3 D_root on (1.5-1.7 MPa).
+  # BC1 in a small chamber under-predicts the free-field resistance: a lower bound (README).
+  walls: lateral_servo
   velocity: 1.0
-  depth_fraction: 0.5
   record_every: 100
   safety: 0.5
+  max_overlap: 0.75
+  # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 15 D50 (below), with
+  # 0.75 D_root / 3 D50 of soil left below the tip; the box is tall enough for it
+  max_travel: {per_root: 2.0, per_d50: 15.0, bottom_margin_root: 0.75, bottom_margin_d50: 3.0}
+  stop: {check_every: 10}
 sweep:
-  ratios: [0.03, 0.05, 0.1, 0.17, 0.3, 0.5, 0.9, 1.5, 2.6, 4.5, 6.8, 10.0, 15.0]
+  ratios: [0.03, 0.1, 0.3, 0.5, 1.5, 2.6, 4.5, 6.8, 10.0]
   push_ratios: [0.1, 6.8]
+  # below D_root/D50 = 1 a point is the mean over three packings
+  seeds: [0, 1, 2]
+  # mass scaling where the inertial number allows it: I <= 0.05 (x4 at 6.8, x8 at 10)
+  inertial_target: 0.05
+  max_density_scale: 16
+steady:
+  min_travel_root: 1.0
+  min_travel_d50: 10.0
+  alpha: 0.05
+  trend_tol: 0.05
 sensitivity:
   ratio: 6.8
-  chamber_per_root: [1.8, 2.2, 2.6]
-  velocities: [0.1, 0.3, 1.0, 3.0, 10.0]
+  chamber_per_root: [1.8, 2.4, 3.0]
+  velocities: [0.3, 1.0, 3.0]
 triaxial:
   chamber_per_d50: 12
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:
+  # its own target (`snakemake -j2 speed_vs_error`, about 40 minutes): the main job's
+  # 60 minutes go to steady runs
+  in_main: false
   ratios: [0.1, 6.8]
   chain_min_ratio: 1.0
   reference: {safety: 0.25, velocity: 0.5, density_scale: 1.0, representation: analytic}

@@ -22,7 +22,23 @@ properties:
     properties:
       ratios: {type: array, minItems: 2, items: {type: number, exclusiveMinimum: 0, maximum: 100}, description: "D_root / D50 of the growth runs"}
       push_ratios: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 100}, description: "ratios with a push run beside the growth run (must be in ratios)"}
+      seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}, description: "packings (sample.seed) of each point below seeds_below: the point is their ensemble mean; 0 is the profile's own packing"}
+      seeds_below: {type: number, exclusiveMinimum: 0, description: "D_root/D50 below which a point is a seed ensemble (default 1)"}
+      inertial_target: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "mass-scale each sweep run by the largest power of 2 (<= max_density_scale) keeping I = (v / D_root) D50 sqrt(s rho / p) at or below this; absent: penetration.density_scale"}
+      max_density_scale: {type: number, minimum: 1, maximum: 1024}
     required: [ratios, push_ratios]
+  steady:
+    type: object
+    additionalProperties: false
+    description: "thresholds of the analysis' steady-state test (analysis/steady_state.py SteadyRule); changing them reruns only analysis, figures and report"
+    properties:
+      min_travel_root: {type: number, exclusiveMinimum: 0}
+      min_travel_d50: {type: number, exclusiveMinimum: 0}
+      ratio_split: {type: number, exclusiveMinimum: 0}
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      trend_tol: {type: number, exclusiveMinimum: 0}
+      min_records: {type: integer, minimum: 3}
+      batches: {type: integer, minimum: 3}
   sensitivity:
     type: object
     additionalProperties: false
@@ -48,6 +64,7 @@ properties:
     additionalProperties: false
     properties:
       ratios: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+      in_main: {type: boolean, description: "part of the main job (rule all); false: only its own target, snakemake speed_vs_error"}
       chain_min_ratio: {type: number, minimum: 0, description: "sphere_chain only at D_root/D50 >= this (thin chains overlap grains too deeply)"}
       reference:
         type: object

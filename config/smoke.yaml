@@ -14,11 +14,19 @@ chamber:
 penetration:
   walls: fixed
   velocity: 1.0
-  depth_fraction: 0.3
   record_every: 100
+  # travel until steady (tested every 5 records), at most 1.2 D_root / 6 D50 (tall boxes:
+  # the room below the tip is the travel plus the margin); smoke runs are short, most of
+  # them fail the analysis' test, which is what the smoke checks is marked
+  max_travel: {per_root: 1.2, per_d50: 6, bottom_margin_root: 0.5, bottom_margin_d50: 2}
+  stop: {check_every: 5, min_travel_root: 0.5, min_travel_d50: 3, min_records: 10}
 sweep:
   ratios: [0.05, 0.1, 0.3, 2.0, 3.0, 4.0]
   push_ratios: [0.1, 3.0]
+  seeds: [0, 1]
+steady:
+  min_travel_root: 1.0
+  min_travel_d50: 10
 sensitivity:
   ratio: 3.0
   chamber_per_root: [2.34, 3.0]   # D_chamber = 7.02 and 9 D50 at ratio 3

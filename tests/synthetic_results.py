@@ -18,8 +18,15 @@ D50 = 1e-3
 
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
-              n_time=120, seed=0):
-    """A run file as ``rootsweep penetrate`` writes it; steady force ``force`` [N]."""
+              n_time=120, seed=0, ramp=0.0, run_seed=0):
+    """A run file as ``rootsweep penetrate`` writes it (raw series only).
+
+    The force (growth: tip; push: tip + shaft) rises over the first quarter of the records,
+    then stays at ``force`` with an alternating +/- a pattern, a = sem_force sqrt(m - 1) for
+    the m = 3/4 n_time plateau records: the steady test (MSER start at the plateau) gives
+    exactly mean ``force`` and blocking SEM ``sem_force``. The travel is 3 x the steady
+    test's minimum window (1 D_root, or 10 D50 below D_root/D50 = 1), so the run is steady;
+    ``ramp`` > 0 adds a linear rise of that fraction over the plateau (an unsteady run)."""
     rng = np.random.default_rng(seed)
     d_root = ratio * D50
     area = math.pi * d_root ** 2 / 4
@@ -28,14 +35,20 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         mean_tip_contact_force = force / 3.0
     if D_chamber is None:
         D_chamber = max(20 * d_root, 136 * D50)
-    t = np.linspace(0.0, 1e-3, n_time)
+    travel = 3.0 * (d_root if ratio >= 1.0 else 10.0 * D50)
+    t = np.linspace(0.0, travel / velocity, n_time)
     depth = velocity * t
-    rise = 1.0 - np.exp(-t / 1e-4)
-    tip = force * rise * (1.0 + 0.05 * rng.standard_normal(n_time))
-    shaft = (0.3 * force * rise if mode == "push" else np.zeros(n_time))
-    total = tip + shaft
-    pressure = (tip if mode == "growth" else total) / area
     k = n_time // 4
+    m = n_time - k
+    total = np.empty(n_time)
+    total[:k] = force * np.linspace(0.0, 0.5, k)
+    a = sem_force * math.sqrt(m - 1)
+    total[k:] = force + a * np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
+    total[k:] += force * ramp * np.linspace(-0.5, 0.5, m)
+    share = 0.7 if mode == "push" else 1.0
+    tip = share * total
+    shaft = total - tip
+    pressure = total / area
     ds = xr.Dataset({
         "depth": ("time", depth, {"units": "m"}),
         "tip_force": ("time", tip, {"units": "N", "long_name":
@@ -51,8 +64,7 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         "max_overlap": ("time", np.full(n_time, 0.01), {"units": "1", "long_name":
                         "largest overlap / smaller radius in the last step"}),
         "wall_stress": (("time", "wall"), np.full((n_time, 6), 1e5), {"units": "Pa"}),
-        "tip_contact_force": ("contact", np.abs(rng.normal(mean_tip_contact_force,
-                                                           0.1 * mean_tip_contact_force, 50)),
+        "tip_contact_force": ("contact", np.full(50, float(mean_tip_contact_force)),
                               {"units": "N"}),
         "tip_contact_record": ("contact", rng.integers(0, n_time, 50), {"units": "1",
                                "long_name": "index along time of the record"}),
@@ -62,9 +74,7 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     ds.attrs.update(
         mode=mode, ratio=float(ratio), D_root=d_root, D50=D50, D_chamber=float(D_chamber),
         velocity=float(velocity), representation="analytic", particles=particles,
-        steady_start_depth=float(depth[k]), steady_mean_pressure=force / area,
-        steady_sem_pressure=sem_force / area, steady_mean_force=float(force),
-        steady_sem_force=float(sem_force), mean_tip_contact_force=float(mean_tip_contact_force),
+        seed=int(run_seed), stop_reason="steady", max_travel=float(depth[-1]),
         particle_steps_per_s=particles * steps / wall_seconds, inertial_number=1e-3,
         dt=1e-8, walls="fixed", chain_spacing=0.25, packing="synthetic.h5",
         records=n_time)

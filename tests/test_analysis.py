@@ -189,18 +189,43 @@ def test_collect_puts_runs_at_their_ratio_and_mode(tmp_path):
     assert float(g["D_root"]) == pytest.approx(6.8e-3)
     for name in list(ds.data_vars) + list(ds.coords):
         assert "units" in ds[name].attrs, name
-    assert json.loads(ds.attrs["run_files"])["push/6.8"] == str(runs[1])
+    assert json.loads(ds.attrs["run_files"])["push/6.8"] == [str(runs[1])]
+    assert ds.sizes["run"] == 4 and bool(ds["steady"].all())
+    assert int(ds["n_steady"].sel(ratio=6.8, mode="growth")) == 1
 
 
-def test_collect_rejects_duplicates_and_foreign_files(tmp_path):
-    a = write_run(tmp_path / "a.h5", "growth", 2.0, 1.0)
-    b = write_run(tmp_path / "b.h5", "growth", 2.0, 1.1)
-    with pytest.raises(ValueError, match="two runs"):
-        collect([a, b])
-    assert collect([a, a, str(a)]).sizes["ratio"] == 1  # one file listed twice: counted once
+def test_collect_ensemble_over_seeds_and_foreign_files(tmp_path):
+    """Two packings at one ratio: the entry is their mean, its standard error the spread
+    over the seeds combined with the runs' own SEMs."""
+    a = write_run(tmp_path / "a.h5", "growth", 0.1, 1.0, sem_force=0.01, run_seed=0)
+    b = write_run(tmp_path / "b.h5", "growth", 0.1, 1.2, sem_force=0.02, run_seed=1)
+    ds = collect([a, b])
+    g = ds.sel(ratio=0.1, mode="growth")
+    assert float(g["mean_force"]) == pytest.approx(1.1)
+    spread = np.std([1.0, 1.2], ddof=1)
+    assert float(g["sem_force"]) == pytest.approx(
+        math.sqrt(spread ** 2 / 2 + (0.01 ** 2 + 0.02 ** 2) / 4))
+    assert int(g["n_runs"]) == 2 and int(g["n_steady"]) == 2
+    assert sorted(ds["run_seed"].values) == [0, 1]
+    assert collect([a, a, str(a)]).sizes["run"] == 1  # one file listed twice: counted once
     pk = write_packing(tmp_path / "p.h5")
     with pytest.raises(ValueError, match="not a run file"):
         collect([a, pk])
+
+
+def test_unsteady_runs_stay_out_of_the_table(tmp_path):
+    """A run whose plateau still rises by 60 % fails the test ('trend'): listed per run, but
+    the (ratio, mode) entry rests on the steady run only, or is NaN when none passed."""
+    ok = write_run(tmp_path / "ok.h5", "growth", 6.8, 2.0, run_seed=0)
+    ramp = write_run(tmp_path / "ramp.h5", "growth", 6.8, 3.0, ramp=0.6, run_seed=1)
+    only = write_run(tmp_path / "only.h5", "growth", 2.6, 1.0, ramp=0.6)
+    ds = collect([ok, ramp, only])
+    verdict = dict(zip(ds["run_file"].values, ds["steady_reason"].values))
+    assert verdict[str(ramp)] == "trend" and verdict[str(ok)] == "steady"
+    assert float(ds["mean_force"].sel(ratio=6.8, mode="growth")) == pytest.approx(2.0)
+    assert int(ds["n_runs"].sel(ratio=6.8, mode="growth")) == 2
+    assert int(ds["n_steady"].sel(ratio=6.8, mode="growth")) == 1
+    assert np.isnan(float(ds["mean_force"].sel(ratio=2.6, mode="growth")))
 
 
 def test_collect_sensitivity(tmp_path):
@@ -213,7 +238,8 @@ def test_collect_sensitivity(tmp_path):
     vel = [write_run(tmp_path / f"v{v}.h5", "growth", 6.8, v, velocity=v) for v in (2.0, 0.5)]
     ds = collect_sensitivity(vel, by="velocity")
     assert list(ds["velocity"].values) == [0.5, 2.0]
-    assert list(ds["mean_force"].values) == [0.5, 2.0]
+    assert list(ds["mean_force"].values) == pytest.approx([0.5, 2.0], rel=1e-12)
+    assert bool(ds["steady"].all())
     other = write_run(tmp_path / "o.h5", "growth", 2.0, 1.0)
     with pytest.raises(ValueError, match="mix"):
         collect_sensitivity(vel + [other], by="velocity")

@@ -71,7 +71,7 @@ def test_large_intruder_in_a_small_chamber():
     z0 = s.intr[I_ZTIP]
     r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
     rec = r["records"]
-    assert np.all(np.isfinite(r["pressure"])) and r["steady_mean_pressure"] > 0
+    assert np.all(np.isfinite(r["pressure"])) and r["pressure"][-10:].mean() > 0
     assert rec["max_overlap"].max() < s.max_overlap
     assert np.all(rec["wall_stress"] < 50e6)
     # kinetic energy stays well below the elastic energy stored in the sample

@@ -48,7 +48,7 @@ def test_every_shell_at_the_target_solid_fraction():
     smp = sample()
     edges, scales, counts = refined_counts(smp, intruder_volume(smp))
     rng = np.random.default_rng(1)
-    _, rad, shell, _ = refined_cloud(smp, intruder_volume(smp), rng)
+    _, rad, shell, _, _ = refined_cloud(smp, intruder_volume(smp), rng)
     vol = shell_areas(edges, 0.02) * 0.02
     vol[0] -= intruder_volume(smp)
     for k in range(len(scales)):
@@ -65,7 +65,7 @@ def test_every_shell_at_the_target_solid_fraction():
 def test_cloud_has_no_overlaps_and_grains_sit_in_their_shells():
     smp = sample()
     rng = np.random.default_rng(2)
-    pos, rad, shell, side = refined_cloud(smp, intruder_volume(smp), rng)
+    pos, rad, shell, side, _ = refined_cloud(smp, intruder_volume(smp), rng)
     i, j = brute_force_pairs(pos, rad, 0.0)
     assert len(i) == 0  # no two grains touch
     assert np.all(pos - rad[:, None] >= 0) and np.all(pos + rad[:, None] <= side)
@@ -85,7 +85,7 @@ def test_neighbour_list_of_a_refined_packing_matches_brute_force():
     cells as its reach needs) against the O(N^2) pair list."""
     smp = sample()
     rng = np.random.default_rng(3)
-    pos, rad, _, side = refined_cloud(smp, intruder_volume(smp), rng)
+    pos, rad, _, side, _ = refined_cloud(smp, intruder_volume(smp), rng)
     # squeeze the cloud so that grains come close (skin 0.5 mm: many pairs, across shells)
     pos = pos * 0.75
     rad = rad.copy()

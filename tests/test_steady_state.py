@@ -52,3 +52,90 @@ def test_blocking_corrects_for_correlation():
 def test_rejects_non_finite():
     with pytest.raises(ValueError):
         steady_mean([1.0, np.nan, 2.0])
+
+
+# ---- the steady-state test (steady_test): a window must be long and trend-free
+
+from rootsweep.analysis.steady_state import SteadyRule, steady_test, trend_test  # noqa: E402
+
+D_ROOT, D50 = 6.8e-3, 1e-3
+
+
+def _series(n, travel, rng, ramp=0.0, phi=0.9, noise=0.1):
+    """Pressure-like series: mean 10, AR(1) noise of relative std `noise`, plus a linear
+    ramp of relative size `ramp` over the whole travel; depth evenly spaced."""
+    depth = np.linspace(0.0, travel, n)
+    y = 10.0 * (1.0 + ramp * (depth / travel - 0.5)) + 10.0 * ar1(n, phi, noise, rng)
+    return depth, y
+
+
+def test_ramp_that_mser_accepts_fails_the_trend_test():
+    """The fig8 b case: a ramp whose MSER window (its second half) still rises by ~30 %
+    across it, with AR(1) noise (phi = 0.9, 5 % of the mean): MSER reports a mean, the test
+    says 'trend' in every one of 50 realizations."""
+    rng = np.random.default_rng(11)
+    fails = 0
+    for _ in range(50):
+        depth, y = _series(300, 3 * D_ROOT, rng, ramp=0.6, noise=0.05)
+        k, mean, sem = steady_mean(y)
+        assert np.isfinite(mean) and k <= len(y) // 2  # MSER alone accepts it
+        r = steady_test(depth, y, D_ROOT, D50)
+        assert r["trend"] > 0.1
+        fails += not r["steady"] and "trend" in r["reason"]
+    assert fails == 50
+
+
+def test_stationary_plateau_accepted_in_at_least_90_percent():
+    """200 realizations of a stationary AR(1) plateau (phi = 0.9, 10 % noise) over 3 D_root:
+    at least 90 % pass."""
+    rng = np.random.default_rng(12)
+    ok = 0
+    for _ in range(200):
+        depth, y = _series(400, 3 * D_ROOT, rng)
+        ok += steady_test(depth, y, D_ROOT, D50)["steady"]
+    assert ok >= 180
+
+
+def test_window_shorter_than_the_minimum_is_rejected():
+    """The same plateau over 0.8 D_root (large ratio) or 6 D50 (small ratio) is too short,
+    and passes once it is long enough."""
+    rng = np.random.default_rng(13)
+    depth, y = _series(400, 0.8 * D_ROOT, rng, noise=0.01)
+    r = steady_test(depth, y, D_ROOT, D50)
+    assert not r["steady"] and r["reason"] == "short window"
+    depth, y = _series(400, 6 * D50, rng, noise=0.01)
+    r = steady_test(depth, y, 0.1 * D50, D50)
+    assert not r["steady"] and r["reason"] == "short window"
+    depth, y = _series(400, 30 * D50, rng, noise=0.01)
+    assert steady_test(depth, y, 0.1 * D50, D50)["steady"]
+
+
+def test_small_significant_drift_within_tolerance_is_steady():
+    """A drift of 2 % across the window, significant with little noise, is below trend_tol
+    (5 %): steady. The same drift with trend_tol = 1 % fails."""
+    rng = np.random.default_rng(14)
+    depth, y = _series(2000, 3 * D_ROOT, rng, ramp=0.02, phi=0.5, noise=0.002)
+    r = steady_test(depth, y, D_ROOT, D50)
+    assert r["p_value"] < 0.05 and r["steady"]
+    assert not steady_test(depth, y, D_ROOT, D50, SteadyRule(trend_tol=0.01))["steady"]
+
+
+def test_trend_slope_and_level_under_correlated_noise():
+    """An exact line has its slope back; on stationary AR(1) noise (phi = 0.95, far longer
+    correlated than the records) the slope test at level 0.05 rejects about 5 % of the
+    time, not the ~60 % a test on the raw records would."""
+    x = np.linspace(0.0, 1.0, 50)
+    r = trend_test(x, 3.0 + 2.0 * x)
+    assert r["slope"] == pytest.approx(2.0, rel=1e-12)
+    rng = np.random.default_rng(15)
+    rejected = 0
+    for _ in range(400):
+        y = 5.0 + ar1(1000, 0.95, 1.0, rng)
+        rejected += trend_test(np.linspace(0.0, 1.0, 1000), y)["p_value"] < 0.05
+    assert rejected / 400 < 0.10
+
+
+def test_rule_from_config_names_unknown_keys():
+    assert SteadyRule.from_config({"trend_tol": 0.1}).trend_tol == 0.1
+    with pytest.raises(ValueError, match="trend_toll"):
+        SteadyRule.from_config({"trend_toll": 0.1})

@@ -77,6 +77,7 @@ def _compact(args):
     attrs["pressure_target"] = smp["pressure"]
     attrs["D50"] = smp["D50"]
     attrs["D_chamber"] = smp["D_chamber"]
+    attrs["H_chamber"] = float(smp.get("H_chamber") or smp["D_chamber"])
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
     print(f"{args.out}: {s.n} grains, porosity {ds.attrs['porosity']:.4f}, wall stresses "
@@ -145,7 +146,7 @@ def _penetrate(args):
     from . import config as cfgmod
     from . import packing, store
     from .dem.system import ConfigError, check_range
-    from .scenes.penetration import penetrate
+    from .scenes.penetration import penetrate, stop_rule, travel_limit
     check_range("--ratio", args.ratio, 0, None, lo_open=True)
     src = store.read(args.packing)
     cfg = cfgmod.validate(json.loads(src.attrs["config"]))
@@ -174,7 +175,8 @@ def _penetrate(args):
     s = packing.from_dataset(src, max_overlap=pen["max_overlap"])
     d50 = float(src.attrs["D50"])
     z_tip = float(s.intr[3])
-    depth = pen["depth_fraction"] * (z_tip - s.walls.pos[4])
+    depth = travel_limit(pen, 2.0 * float(s.intr[4]), d50, z_tip - s.walls.pos[4])
+    rule, check_every = stop_rule(pen)
     bar = _progress_bar(f"{pen['mode']} ratio {args.ratio:g}")
 
     def progress(sy, rec, total, done):
@@ -186,7 +188,8 @@ def _penetrate(args):
     r = penetrate(s, d50, pen["mode"], pen["velocity"], depth, pen["record_every"],
                   pen["walls"], float(src.attrs["pressure_target"]), progress,
                   pen["representation"], pen["chain_spacing"], pen["safety"],
-                  pen["density_scale"], pen["inertial_bound"], pen["active_zone"])
+                  pen["density_scale"], pen["inertial_bound"], pen["active_zone"],
+                  stop_rule=rule, check_every=check_every)
     bar.close()
     rec = r["records"]
     nt = len(rec["time"])
@@ -218,23 +221,25 @@ def _penetrate(args):
         mode=pen["mode"], ratio=float(args.ratio), D_root=r["d_root"], D50=d50,
         D_chamber=float(src.attrs.get("D_chamber", s.walls.pos[1] - s.walls.pos[0])),
         velocity=pen["velocity"], representation=pen["representation"], particles=s.n,
-        steady_start_depth=r["steady_start_depth"],
-        steady_mean_pressure=r["steady_mean_pressure"],
-        steady_sem_pressure=r["steady_sem_pressure"], steady_mean_force=r["steady_mean_force"],
-        steady_sem_force=r["steady_sem_force"],
-        mean_tip_contact_force=r["mean_tip_contact_force"],
+        H_chamber=float(src.attrs.get("H_chamber", s.walls.pos[5] - s.walls.pos[4])),
+        seed=int(cfg["sample"]["seed"]),
+        stop_reason=r["stop_reason"], max_travel=r["max_travel"],
+        tip_start_gap=r["tip_start_gap"],
         particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
         dt=s.dt, walls=pen["walls"], chain_spacing=pen["chain_spacing"],
         safety=r["safety"], density_scale=r["density_scale"],
         active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
         refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)
     store.write(ds, args.out)
-    print(f"{args.out}: {pen['mode']} at D_root/D50 = {args.ratio:g}: steady pressure "
-          f"{r['steady_mean_pressure'] / 1e6:.4g} +/- {r['steady_sem_pressure'] / 1e6:.2g} MPa, "
-          f"force {r['steady_mean_force']:.4g} +/- {r['steady_sem_force']:.2g} N (steady from "
-          f"depth {r['steady_start_depth'] * 1e3:.2f} mm); {r['steps']} steps, "
-          f"{r['wall_seconds']:.1f} s, {r['particle_steps_per_s']:.3g} particle-steps/s, "
-          f"inertial number {r['inertial_number']:.2g}")
+    p = r["pressure"]
+    tail = p[-max(1, len(p) // 5):]
+    print(f"{args.out}: {pen['mode']} at D_root/D50 = {args.ratio:g}: travelled "
+          f"{rec['depth'][-1] / r['d_root']:.3g} D_root ({rec['depth'][-1] / d50:.3g} D50), "
+          f"stopped: {r['stop_reason']}; pressure over the last fifth of the travel "
+          f"{tail.mean() / 1e6:.4g} MPa (raw; the steady verdict is the analysis'); "
+          f"{r['steps']} steps, {r['wall_seconds']:.1f} s, "
+          f"{r['particle_steps_per_s']:.3g} particle-steps/s, inertial number "
+          f"{r['inertial_number']:.2g}")
     return 0
 
 

@@ -11,6 +11,7 @@ whether two intervals overlap, or the relative / absolute difference.
 """
 
 import csv
+import json
 import math
 import os
 from pathlib import Path
@@ -106,8 +107,13 @@ def headline_rows(attrs):
     for ratio, ref in paper.REDUCTION_PERCENT.items():
         key = f"reduction_percent_{ratio:g}"
         v, se = a.get(key, math.nan), a.get(key + "_sem", math.nan)
+        try:
+            n = json.loads(a.get(f"reduction_steady_runs_{ratio:g}", "{}"))
+            rests = f" (steady runs: growth {n.get('growth', 0)}, push {n.get('push', 0)})"
+        except (TypeError, ValueError):
+            rests = ""
         rows.append((f"pressure reduction growth vs push, D_root/D50 = {ratio:g} (Fig. 8)",
-                     f"{ref:g} %", f"{_fmt(v)} ± {_fmt(se, 2)} %",
+                     f"{ref:g} %", f"{_fmt(v)} ± {_fmt(se, 2)} %{rests}",
                      agree_percent_points(v, se, ref)))
     for ratio, within in paper.TIP_FORCE_WITHIN_PARTICLE_RANGE.items():
         key = f"tip_to_particle_force_{ratio:g}"
@@ -178,6 +184,8 @@ def sweep_rows(ds):
             if not math.isfinite(f):
                 continue
             rows.append((f"{r:g}", str(mode),
+                         f"{int(sub['n_steady'])} / {int(sub['n_runs'])}"
+                         if "n_steady" in sub else "1 / 1",
                          f"{f:.4g} ± {float(sub['sem_force']):.2g}",
                          f"{float(sub['mean_pressure']) / 1e6:.4g} ± "
                          f"{float(sub['sem_pressure']) / 1e6:.2g}",
@@ -185,6 +193,31 @@ def sweep_rows(ds):
                          _fmt(float(sub["wall_seconds"]), 4),
                          _fmt(float(sub["particle_steps_per_s"]), 3),
                          _fmt(float(sub["inertial_number"]), 2)))
+    return rows
+
+
+def run_rows(ds):
+    """Rows (run file, D_root/D50, mode, seed, verdict, trend, window, travel, largest
+    overlap, window mean) of the per-run table: every run's steady-state verdict."""
+    if "run" not in ds.dims:
+        return []
+    rows = []
+    order = np.lexsort((ds["run_seed"].values, ds["run_mode"].values, ds["run_ratio"].values))
+    for k in order:
+        sub = ds.isel(run=int(k))
+        ovl = float(sub["max_overlap"])
+        rows.append((f"`{Path(str(sub['run_file'].values)).name}`",
+                     f"{float(sub['run_ratio']):g}", str(sub["run_mode"].values),
+                     str(int(sub["run_seed"])),
+                     "steady" if bool(sub["steady"]) else f"**not steady** "
+                                                          f"({sub['steady_reason'].values})",
+                     f"{100 * float(sub['steady_trend']):+.1f} %",
+                     f"{float(sub['window_D_root']):.2f} D_root / "
+                     f"{float(sub['window_D50']):.3g} D50",
+                     f"{float(sub['travel_D_root']):.2f} D_root",
+                     f"{ovl:.2f}" + (" (> 0.3)" if ovl > 0.3 else ""),
+                     f"{float(sub['run_mean_pressure']) / 1e6:.4g} ± "
+                     f"{float(sub['run_sem_pressure']) / 1e6:.2g}"))
     return rows
 
 
@@ -321,9 +354,24 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
              "steady means, propagated; slope intervals are 95 % t intervals.", "",
              "## Sweep", ""]
     srows = sweep_rows(ds)
-    parts.append(_table(("D_root/D50", "mode", "mean force [N]", "mean pressure [MPa]",
-                         "particles", "wall time [s]", "particle-steps/s",
-                         "inertial number"), srows) if srows else "No runs.")
+    parts.append(_table(("D_root/D50", "mode", "runs (steady / all)", "mean force [N]",
+                         "mean pressure [MPa]", "particles", "wall time [s]",
+                         "particle-steps/s", "inertial number"), srows)
+                 if srows else "No steady runs.")
+    rrows = run_rows(ds)
+    if rrows:
+        parts += ["", "## Steady state of every run", "",
+                  f"{a.get('runs_steady', '?')} of {a.get('runs_total', '?')} sweep runs pass "
+                  "the steady-state test (MSER-5 start, then a window of at least the minimum "
+                  "travel with no significant trend beyond the tolerance: "
+                  "`analysis/steady_state.py`, thresholds in the sweep file's `config`). Only "
+                  "these enter the table above, the fits and the headline numbers; a point "
+                  "below D_root/D50 = 1 is the mean over its steady packings (seeds). Trend: "
+                  "change of the fitted line across the window, relative to the mean. A "
+                  "largest overlap above 0.3 R is flagged: the soft contacts (Ec = 5e8 Pa) are "
+                  "then far from the rigid-grain limit.", "",
+                  _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend", "window",
+                          "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")
     missing = []

@@ -18,6 +18,7 @@ rule analyse:
         boundary=1.0,
         reduction_ratios=config["sweep"]["push_ratios"],
         force_ratios=config["analysis"]["force_ratios"],
+        steady=config.get("steady", {}),
     threads: 1
     conda:
         "../envs/rootsweep.yaml"
@@ -57,8 +58,10 @@ rule report:
     input:
         sweep=rules.analyse.output.sweep,
         figures=rules.figures.output,
-        sve_figure=rules.speed_vs_error_figure.output,
-        speed_vs_error=rules.speed_vs_error_analysis.output.sve,
+        # the speed-against-error study is in the main job unless the profile leaves it to
+        # its own target (speed_vs_error.in_main: false; `snakemake -j2 speed_vs_error`)
+        sve_figure=rules.speed_vs_error_figure.output if SVE_IN_MAIN else [],
+        speed_vs_error=rules.speed_vs_error_analysis.output.sve if SVE_IN_MAIN else [],
         bench=all_benchmarks,
     output:
         report="results/report.md",

@@ -32,6 +32,59 @@ def packing_path(ratio, cd50):
     return f"results/packings/intruder_r{fmt(ratio)}_c{fmt(cd50)}.h5"
 
 
+def chamber_geometry(ratio, cd50):
+    """(H_chamber, tip_height) [m] of a packing: the tip starts D_chamber / 2 below the top
+    (the paper's centre) with room below it for penetration.max_travel plus its bottom
+    margin (at least D_chamber / 2): a tall box when the travel needs it. With
+    max_travel null: the paper's cube, tip at the centre."""
+    ratio, width = float(ratio), float(cd50) * D50
+    mt = config["penetration"].get("max_travel")
+    if not mt:
+        return width, 0.5 * width
+    mt = dict({"per_root": 3.0, "per_d50": 30.0, "ratio_split": 1.0, "bottom_margin_root": 1.0,
+               "bottom_margin_d50": 5.0}, **mt)
+    d_root = ratio * D50
+    if ratio >= mt["ratio_split"]:
+        below = (mt["per_root"] + mt["bottom_margin_root"]) * d_root
+    else:
+        below = (mt["per_d50"] + mt["bottom_margin_d50"]) * D50
+    below = max(0.5 * width, below * (1.0 + 1e-6))
+    return 0.5 * width + below, below
+
+
+def intruder_sample(ratio, cd50, **extra):
+    """The sample section of a packing compacted around the intruder at (ratio, cd50)."""
+    height, tip = chamber_geometry(ratio, cd50)
+    return dict(config["sample"], D_chamber=float(cd50) * D50, H_chamber=height,
+                intruder={"ratio": float(ratio), "tip_height": tip}, **extra)
+
+
+SEEDS = [int(k) for k in config["sweep"].get("seeds", [0])]
+SEED_BELOW = float(config["sweep"].get("seeds_below", 1.0))
+
+
+def seeds_at(ratio):
+    """Packings (sample.seed values) of a sweep point: an ensemble below seeds_below, where
+    one packing's grains decide the answer; the profile's own packing (seed 0) above."""
+    return SEEDS if float(ratio) < SEED_BELOW else [0]
+
+
+def density_scale_at(ratio, velocity=None):
+    """Mass scaling of a run: penetration.density_scale, or with sweep.inertial_target set
+    the largest power of 2 (at most sweep.max_density_scale) whose scaled inertial number
+    I = (v / D_root) D50 sqrt(s rho / p) stays at or below the target."""
+    target = config["sweep"].get("inertial_target")
+    if not target:
+        return MSCALE
+    v = V0 if velocity is None else float(velocity)
+    i1 = _inertial(ratio, v, 1.0)
+    s = 1.0
+    while s * 2 <= config["sweep"].get("max_density_scale", 16.0) and \
+            _inertial(ratio, v, s * 2) <= target:
+        s *= 2
+    return s
+
+
 SAFETY = config["penetration"].get("safety", 0.5)
 MSCALE = config["penetration"].get("density_scale", 1.0)
 
@@ -47,9 +100,17 @@ def run_path(mode, ratio, cd50=None, velocity=None, rep=None, safety=None, mscal
             f"_m{fmt(MSCALE if mscale is None else mscale)}.h5")
 
 
+def seed_run_path(mode, ratio, seed, **kw):
+    """The run of one packing seed (seed 0: the profile's own packing)."""
+    lev = "" if int(seed) == 0 else f"sd{int(seed)}"
+    return run_path(mode, ratio, mscale=density_scale_at(ratio), lev=lev, **kw)
+
+
 def sweep_runs():
-    runs = [run_path("growth", r) for r in config["sweep"]["ratios"]]
-    runs += [run_path("push", r) for r in config["sweep"]["push_ratios"]]
+    """Growth at every sweep ratio, push at push_ratios, each over seeds_at(ratio)."""
+    runs = [seed_run_path("growth", r, k) for r in config["sweep"]["ratios"] for k in seeds_at(r)]
+    runs += [seed_run_path("push", r, k) for r in config["sweep"]["push_ratios"]
+             for k in seeds_at(r)]
     return runs
 
 
@@ -58,7 +119,9 @@ SENS = config["sensitivity"]
 
 def sensitivity_chamber_runs():
     """Fig. 5a: D_chamber = k D_root exactly (no D50 floor), k from sensitivity.chamber_per_root."""
-    return [run_path("growth", SENS["ratio"], k * SENS["ratio"]) for k in SENS["chamber_per_root"]]
+    return [run_path("growth", SENS["ratio"], k * SENS["ratio"],
+                     mscale=density_scale_at(SENS["ratio"]))
+            for k in SENS["chamber_per_root"]]
 
 
 def sensitivity_velocity_runs():
@@ -73,12 +136,13 @@ TRIAX = f"results/triaxial/plain_c{fmt(config['triaxial']['chamber_per_d50'])}.h
 import math
 
 SVE = config.get("speed_vs_error", {})
+SVE_IN_MAIN = bool(SVE.get("in_main", True))
 
 
 def _inertial(ratio, velocity, scale):
     smp = config["sample"]
     rho = smp.get("density", 2650.0) * scale
-    return velocity / ratio * math.sqrt(rho / smp.get("pressure", 1e5))  # I = v/D_root D50 sqrt(rho/p)
+    return velocity / float(ratio) * math.sqrt(rho / smp.get("pressure", 1e5))  # I = v/D_root D50 sqrt(rho/p)
 
 
 def sve_settings():
@@ -93,7 +157,7 @@ def sve_settings():
         entries.append(dict(ratio=ratio, lever="reference", value="", role="reference",
                             path=run_path("growth", ratio, cd, **base)))
         entries.append(dict(ratio=ratio, lever="default", value="", role="default",
-                            path=run_path("growth", ratio)))
+                            path=seed_run_path("growth", ratio, 0)))
         for lever, values in SVE["levers"].items():
             for v in values:
                 kw = dict(base)
@@ -128,6 +192,12 @@ def sve_settings():
                     # value: the chamber scale it runs at (1: the profile's chamber); at a
                     # scale != 1 the comparison is with the plain run of the same chamber
                     cdl = v * cd
+                    walls = config["penetration"].get("walls", "fixed")
+                    if "active_zone" in lever and walls != "fixed":
+                        refused.append(dict(ratio=ratio, lever=lever, value=v,
+                                            why=f"penetration.walls = {walls}: frozen grains "
+                                                f"do not follow servo walls"))
+                        continue
                     if "refinement" in lever:
                         r_ref = refinement_radius(SVE["refinement"], ratio, 1.0)  # in D50
                         if r_ref >= 0.5 * cdl:
@@ -170,7 +240,8 @@ import os
 def all_benchmarks(wildcards):
     """Snakemake benchmark TSVs of every simulation in the DAG (for the report's speed table)."""
     runs = sweep_runs() + sensitivity_chamber_runs() + sensitivity_velocity_runs()
-    runs += [e["path"] for e in sve_settings()[0]]
+    if SVE_IN_MAIN:
+        runs += [e["path"] for e in sve_settings()[0]]
     stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
     names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
     packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")

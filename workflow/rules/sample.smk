@@ -14,8 +14,7 @@ rule compact_intruder:
     benchmark:
         "results/benchmarks/compact_intruder_r{ratio}_c{cd50}.tsv"
     params:
-        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
-                              intruder={"ratio": float(w.ratio)}),
+        sample=lambda w: intruder_sample(w.ratio, w.cd50),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"
@@ -39,9 +38,7 @@ rule compact_intruder_refined:
     benchmark:
         "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_pr.tsv"
     params:
-        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
-                              intruder={"ratio": float(w.ratio)},
-                              refinement=dict(SVE["refinement"])),
+        sample=lambda w: intruder_sample(w.ratio, w.cd50, refinement=dict(SVE["refinement"])),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"
@@ -66,8 +63,7 @@ rule compact_intruder_seed:
     benchmark:
         "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_seed{seed}.tsv"
     params:
-        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50,
-                              intruder={"ratio": float(w.ratio)}, seed=int(w.seed)),
+        sample=lambda w: dict(intruder_sample(w.ratio, w.cd50), seed=int(w.seed)),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

@@ -15,6 +15,7 @@ rule speed_vs_error_analysis:
     params:
         entries=sve_settings()[0],
         refused=sve_settings()[1],
+        steady=config.get("steady", {}),
     threads: 1
     conda:
         "../envs/rootsweep.yaml"

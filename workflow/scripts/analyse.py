@@ -10,6 +10,7 @@ Expects (names of the rule's input/output/params/log):
     params.boundary             D_root/D50 between the two regression regimes (default 1.0)
     params.reduction_ratios     ratios of the growth-vs-push reduction (default [0.1, 6.8])
     params.force_ratios         ratios of <F_tip>/<F_particles> (default [0.03, 6.8])
+    params.steady               thresholds of the steady-state test (SteadyRule; {} defaults)
     log[0]                      log file (logging, stdout, stderr)
 """
 
@@ -26,7 +27,8 @@ with logged(sm) as log:
                  sensitivity_velocity=as_list(named(sm.input, "sensitivity_velocity")),
                  boundary=float(named(sm.params, "boundary", 1.0)),
                  reduction_ratios=tuple(named(sm.params, "reduction_ratios", (0.1, 6.8))),
-                 force_ratios=tuple(named(sm.params, "force_ratios", (0.03, 6.8))))
+                 force_ratios=tuple(named(sm.params, "force_ratios", (0.03, 6.8))),
+                 steady=dict(named(sm.params, "steady", {}) or {}))
     log.info("wrote %s: %d ratios; slope small %.3g +/- %.3g, large %.3g +/- %.3g",
              sm.output.sweep, ds.sizes["ratio"], ds.attrs["slope_small"],
              ds.attrs["slope_small_ci95"], ds.attrs["slope_large"],

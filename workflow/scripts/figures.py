@@ -30,7 +30,7 @@ with logged(sm) as log:
         "fig5": lambda p: plots.fig5_sensitivity(sweep, p),
         "fig6": lambda p: plots.fig6_force_pressure(sweep, p),
         "fig7": lambda p: plots.fig7_contact_forces(packing, p, sweep),
-        "fig8": lambda p: plots.fig8_growth_vs_push(runs, p, ratios),
+        "fig8": lambda p: plots.fig8_growth_vs_push(runs, p, ratios, sweep),
         "speed": lambda p: plots.fig_speed(sweep, p),
     }
     for key, job in jobs.items():

@@ -22,5 +22,5 @@ with logged(sm) as log:
     folder = Path(figs[0]) if Path(figs[0]).is_dir() else Path(figs[0]).parent
     bench = as_list(named(sm.input, "bench")) or None
     path = write_report(sm.input.sweep, folder, sm.output.report, bench_records=bench,
-                        speed_vs_error_path=named(sm.input, "speed_vs_error"))
+                        speed_vs_error_path=named(sm.input, "speed_vs_error") or None)
     log.info("wrote %s", path)

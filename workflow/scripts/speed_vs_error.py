@@ -6,7 +6,8 @@ from rootsweep.smk import logged
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:
-    ds = collect(list(sm.params.entries), list(sm.params.refused))
+    ds = collect(list(sm.params.entries), list(sm.params.refused),
+                 dict(getattr(sm.params, "steady", None) or {}))
     store.write(ds, sm.output.sve)
     log.info("wrote %s: %d settings; refused: %s", sm.output.sve, ds.sizes["setting"],
              ds.attrs["refused"] or "none")

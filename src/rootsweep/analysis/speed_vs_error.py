@@ -12,6 +12,8 @@ import numpy as np
 import xarray as xr
 
 from .. import store
+from .runs import run_result
+from .steady_state import SteadyRule
 
 
 def relative_error(p, sem, p_ref, sem_ref):
@@ -20,14 +22,16 @@ def relative_error(p, sem, p_ref, sem_ref):
     return e, s
 
 
-def collect(entries, refused=()):
+def collect(entries, refused=(), steady=None):
     """entries: dicts with ratio, lever, value, path, role ('reference', 'default' or
-    'lever'); refused: dicts with ratio, lever, value, why (settings not admitted).
+    'lever'); refused: dicts with ratio, lever, value, why (settings not admitted);
+    steady: the steady-state thresholds (SteadyRule mapping) applied to every run.
     Returns the speed_vs_error Dataset (dim setting)."""
+    rule = SteadyRule.from_config(steady)
     rows = []
     for e in entries:
-        a = store.read(e["path"]).attrs
-        rows.append(dict(e, particles=float(a["particles"]),
+        a = run_result(e["path"], rule)
+        rows.append(dict(e, particles=float(a["particles"]), steady=bool(a["steady"]),
                          frozen=float(a.get("mean_frozen_fraction", 0.0)),
                          p=float(a["steady_mean_pressure"]),
                          sem=float(a["steady_sem_pressure"]),
@@ -62,6 +66,9 @@ def collect(entries, refused=()):
         "steady_pressure": ("setting", col("p"), {"units": "Pa"}),
         "steady_pressure_sem": ("setting", col("sem"), {"units": "Pa"}),
         "wall_seconds": ("setting", col("wall"), {"units": "s"}),
+        "steady": ("setting", col("steady").astype(bool), {"units": "1", "long_name":
+                   "the run passed the steady-state test (an error between unsteady runs "
+                   "compares two ramps)"}),
         "particle_steps": ("setting", col("psteps"), {"units": "1"}),
         "particle_steps_per_s": ("setting", col("rate"), {"units": "1/s"}),
         "inertial_number": ("setting", col("inertial"), {"units": "1"}),

@@ -1,4 +1,5 @@
-"""Where the transient ends, and the steady mean with its uncertainty.
+"""Where the transient ends, the steady mean with its uncertainty, and a test the window
+must pass before its mean counts as steady.
 
 Start of the steady part: MSER-5 (the Marginal Standard Error Rule of White, 1997, on
 batch means of 5 samples): the truncation d that minimises
@@ -13,11 +14,30 @@ blocks are longer than the correlation time. We take the largest estimate over b
 levels that keep at least 32 blocks (the estimate at n blocks has a relative error of
 1/sqrt(2(n-1)), 13 % at 32; fewer blocks would make the maximum a noisy upward bias), or at
 least 8 blocks for series shorter than 64 samples.
+
+MSER alone accepts any series: on a ramp it truncates at half and reports the mean of the
+second half. ``steady_test`` therefore tests the window it leaves (``SteadyRule``):
+
+1. length: the window must span ``min_travel_root`` D_root of tip travel for
+   D_root/D50 >= ``ratio_split``, and ``min_travel_d50`` D50 below (a thin tip meets one
+   grain per D50 of travel: a mean over a few grains is not a steady value), and hold at
+   least ``min_records`` records;
+2. trend: the window is cut into ``batches`` batches (10 by default) and a least-squares
+   line y = a + b x (x the depth) is fitted to their means; batch means of a series whose
+   correlation time is shorter than a batch are nearly independent, so the ordinary t test
+   of the slope (batches - 2 degrees of freedom, scipy.stats.linregress) keeps its level.
+   The line's change across the window relative to the mean, trend = b L / mean, is the
+   size of the drift. The window fails when the slope is significant (two-sided, level
+   ``alpha``) *and* |trend| exceeds ``trend_tol``. The significance test alone would, on a long enough record, reject a drift of
+   0.1 % that no one cares about; the tolerance alone would reject pure noise. A ramp of
+   30 % over the window with correlated noise fails both (tests/test_steady_state.py).
 """
 
+import dataclasses
 import math
 
 import numpy as np
+from scipy import stats
 
 
 def mser_start(y, batch=5):
@@ -53,11 +73,113 @@ def blocking_sem(y, min_blocks=None):
     return best
 
 
+def inefficiency(y):
+    """Statistical inefficiency g >= 1 of a series: n SEM_blocking^2 / variance."""
+    y = np.asarray(y, dtype=float)
+    var = float(np.var(y, ddof=1)) if len(y) > 1 else 0.0
+    if not var > 0.0:
+        return 1.0
+    return max(1.0, len(y) * blocking_sem(y) ** 2 / var)
+
+
 def steady_mean(y):
-    """(start index, mean, SEM) of the steady part of a series."""
+    """(start index, mean, SEM) of the steady part of a series (MSER start)."""
     y = np.asarray(y, dtype=float)
     if len(y) == 0 or not np.all(np.isfinite(y)):
         raise ValueError("steady_mean needs a non-empty, finite series")
     k = mser_start(y)
     tail = y[k:]
     return k, float(tail.mean()), blocking_sem(tail)
+
+
+@dataclasses.dataclass(frozen=True)
+class SteadyRule:
+    """Thresholds of the steady-state test (config section ``steady``; README)."""
+    min_travel_root: float = 1.0   # window length in D_root, for D_root/D50 >= ratio_split
+    min_travel_d50: float = 10.0   # window length in D50, for D_root/D50 < ratio_split
+    ratio_split: float = 1.0
+    alpha: float = 0.05            # significance level of the trend test
+    trend_tol: float = 0.05        # a trend below this fraction of the mean is not a trend
+    min_records: int = 20
+    batches: int = 10              # batch means of the trend test
+
+    @classmethod
+    def from_config(cls, cfg):
+        """From a mapping (the ``steady`` section); unknown keys are an error."""
+        cfg = dict(cfg or {})
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = sorted(set(cfg) - names)
+        if bad:
+            raise ValueError(f"steady: unknown key(s) {bad}; allowed {sorted(names)}")
+        return cls(**cfg)
+
+    def min_travel(self, d_root, d50):
+        """Shortest window [m] for an intruder of diameter d_root in grains of d50."""
+        if d_root >= self.ratio_split * d50:
+            return self.min_travel_root * d_root
+        return self.min_travel_d50 * d50
+
+
+def trend_test(x, y, batches=10):
+    """Least-squares line through the batch means of (x, y) and its trend test.
+
+    The window is cut into `batches` consecutive batches of equal length; their means
+    (x_b, y_b) are far less correlated than the records (a batch spans many correlation
+    times), so the ordinary t test of the slope of y_b on x_b, with batches - 2 degrees of
+    freedom (scipy.stats.linregress), holds its level for correlated noise, where a test on
+    the raw records with an estimated correlation time does not (blocking underestimates
+    long correlation times in short windows). Returns dict: slope, slope_se, t, p_value,
+    trend (change of the line across the window / mean of y), batches."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    nb = min(int(batches), n)
+    nan = dict(slope=math.nan, slope_se=math.nan, t=math.nan, p_value=math.nan,
+               trend=math.nan, batches=nb)
+    if nb < 3 or not np.ptp(x) > 0.0:
+        return nan
+    edges = np.linspace(0, n, nb + 1).astype(int)
+    xb = np.array([x[a:b].mean() for a, b in zip(edges[:-1], edges[1:])])
+    yb = np.array([y[a:b].mean() for a, b in zip(edges[:-1], edges[1:])])
+    if not np.ptp(xb) > 0.0:
+        return nan
+    fit = stats.linregress(xb, yb)
+    se = float(fit.stderr)
+    t = fit.slope / se if se > 0.0 else (math.inf if fit.slope != 0.0 else 0.0)
+    p = float(fit.pvalue) if se > 0.0 else (0.0 if fit.slope != 0.0 else 1.0)
+    mean = float(y.mean())
+    trend = fit.slope * float(np.ptp(x)) / mean if mean != 0.0 else math.inf
+    return dict(slope=float(fit.slope), slope_se=se, t=float(t), p_value=p,
+                trend=float(trend), batches=nb)
+
+
+def steady_test(depth, y, d_root, d50, rule=None):
+    """The steady-state verdict of one penetration series.
+
+    depth: tip travel of each record [m]; y: the pressure (or force) of each record.
+    Returns a dict: start (index of the first steady record, MSER-5), start_depth, mean,
+    sem (blocking), n (records in the window), window (travel across it, m),
+    window_D_root, window_D50, trend (relative change of the fitted line across the window),
+    slope, slope_se, t, p_value, batches, steady (bool), reason ('' when steady; else 'short
+    window' and/or 'trend')."""
+    rule = SteadyRule() if rule is None else rule
+    x = np.asarray(depth, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if len(y) == 0 or len(x) != len(y) or not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):
+        raise ValueError("steady_test needs finite depth and value series of one length")
+    k = mser_start(y)
+    xw, yw = x[k:], y[k:]
+    window = float(xw[-1] - xw[0]) if len(xw) else 0.0
+    out = dict(start=int(k), start_depth=float(x[k]), mean=float(yw.mean()),
+               sem=blocking_sem(yw), n=int(len(yw)), window=window,
+               window_D_root=window / d_root, window_D50=window / d50)
+    out.update(trend_test(xw, yw, rule.batches))
+    reasons = []
+    if window < rule.min_travel(d_root, d50) * (1.0 - 1e-9) or len(yw) < rule.min_records:
+        reasons.append("short window")
+    tr = out["trend"]
+    if not math.isfinite(tr) or (out["p_value"] < rule.alpha and abs(tr) > rule.trend_tol):
+        reasons.append("trend")
+    out["steady"] = not reasons
+    out["reason"] = ", ".join(reasons)
+    return out

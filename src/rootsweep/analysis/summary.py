@@ -11,6 +11,7 @@
 All of it is stored, as variables and attributes, in the sweep file (never only in a figure).
 """
 
+import dataclasses
 import json
 import math
 import time
@@ -21,6 +22,7 @@ import xarray as xr
 from .. import store
 from . import contact_forces as cf
 from . import paper, pile_theory, regression
+from .steady_state import SteadyRule
 from .sweep import collect, collect_sensitivity, read_run_attrs, unique_paths
 
 
@@ -58,8 +60,8 @@ def attr_key(prefix, ratio):
     return f"{prefix}_{ratio:g}"
 
 
-def _sensitivity(paths, by, prefix, dim):
-    ds = collect_sensitivity(paths, by=by)
+def _sensitivity(paths, by, prefix, dim, rule):
+    ds = collect_sensitivity(paths, by=by, rule=rule)
     old = next(iter(ds.dims))
     ds = ds.rename({old: dim, **{v: f"{prefix}{v}" for v in ds.data_vars}})
     attrs = {f"{prefix}{k}": v for k, v in ds.attrs.items()}
@@ -69,17 +71,21 @@ def _sensitivity(paths, by, prefix, dim):
 
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
-            reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A):
+            reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
+            steady=None):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
     whose inter-particle forces give <F_particles> and Fig. 7 (None: NaN). triaxial_path:
     triaxial file with ``friction_angle_deg`` (None: NaN). sensitivity_chamber /
     sensitivity_velocity: run files of Fig. 5a / 5b. boundary: D_root/D50 separating the two
-    regression regimes. Returns the Dataset (see the store contract in DESIGN.md section 4).
+    regression regimes. steady: the steady-state thresholds (a mapping for SteadyRule; None:
+    its defaults); only runs that pass enter the table, the fits and the headlines.
+    Returns the Dataset (see the store contract in DESIGN.md section 4).
     """
     t0 = time.perf_counter()
-    ds = collect(run_paths)
+    rule = SteadyRule.from_config(steady)
+    ds = collect(run_paths, rule)
     g = ds.sel(mode="growth")
     p = ds.sel(mode="push")
 
@@ -128,6 +134,16 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         pc, se = reduction_at(ds, r)
         attrs[attr_key("reduction_percent", r)] = pc
         attrs[attr_key("reduction_percent", r) + "_sem"] = se
+        i = ratio_index(ds, r)
+        ns = [int(ds["n_steady"].sel(mode=m).values[i]) if i is not None else 0
+              for m in ("growth", "push")]
+        attrs[attr_key("reduction_steady_runs", r)] = json.dumps(
+            {"growth": ns[0], "push": ns[1]})
+    steady_flags = ds["steady"].values
+    attrs.update(runs_total=int(len(steady_flags)), runs_steady=int(steady_flags.sum()),
+                 unsteady_runs=json.dumps({str(f): str(why) for f, why, ok in zip(
+                     ds["run_file"].values, ds["steady_reason"].values, steady_flags)
+                     if not ok}))
 
     forces = cf.packing_normal_forces(packing_path) if packing_path is not None \
         else np.array([])
@@ -164,11 +180,12 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                                    (sensitivity_velocity, "velocity", "sens_velocity_",
                                     "sensitivity_velocity")):
         if paths:
-            sds, sattrs = _sensitivity(list(paths), by, prefix, dim)
+            sds, sattrs = _sensitivity(list(paths), by, prefix, dim, rule)
             ds = xr.merge([ds, sds], combine_attrs="override")
             attrs.update(sattrs)
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
+                  steady=dataclasses.asdict(rule),
                   force_ratios=list(force_ratios), bins=bins, a=a,
                   inputs=dict(runs=[str(x) for x in run_paths],
                               packing=str(packing_path), triaxial=str(triaxial_path),
@@ -178,7 +195,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     rates = {}  # every run file -> [particle-steps/s, wall seconds, particles] (report)
     for path in unique_paths(list(run_paths) + list(sensitivity_chamber)
                              + list(sensitivity_velocity)):
-        ra = read_run_attrs(path)
+        ra = read_run_attrs(path, rule)
         rates[str(path)] = [float(ra.get(k, math.nan)) for k in
                             ("particle_steps_per_s", "wall_seconds", "particles")]
     ds.attrs = store.provenance(config, wall_seconds=time.perf_counter() - t0)

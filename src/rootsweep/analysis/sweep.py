@@ -1,13 +1,17 @@
 """Penetration run files -> arrays over the sweep (Figs. 5, 6, 8 of the paper).
 
-A run file (``runs/<mode>/<name>.h5``, written by ``rootsweep penetrate``) holds one
-penetration: time series plus its steady-state summary in attributes (``steady_mean_force``,
-``steady_sem_force``, ``steady_mean_pressure``, ...). Only the attributes are read here.
+A run file (``runs/<name>.h5``, written by ``rootsweep penetrate``) holds one penetration's
+raw series; its steady-state result is computed here (``runs.run_result``, with the
+analysis' ``SteadyRule``).
 
 ``collect`` puts the sweep on a (ratio, mode) grid, ratio = D_root/D50 and mode in
-(growth, push), with NaN where a run is absent. ``collect_sensitivity`` puts the sensitivity
-runs of Fig. 5 on one axis: the chamber ratio D_chamber/D_root (Fig. 5a) or the tip
-velocity (Fig. 5b).
+(growth, push): each entry rests only on the runs that passed the steady-state test (NaN
+where none did), and says how many (``n_runs``, ``n_steady``). Several runs at one entry
+are an ensemble over packings (seeds): the entry is their mean, its uncertainty the
+standard error over the seeds combined with the runs' own SEMs (``ensemble``). Beside the
+grid, dim ``run`` lists every run file with its verdict (steady, trend, window, overlap).
+``collect_sensitivity`` puts the sensitivity runs of Fig. 5 on one axis: the chamber ratio
+D_chamber/D_root (Fig. 5a) or the tip velocity (Fig. 5b), each with its verdict.
 """
 
 import json
@@ -17,9 +21,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .. import store
-
-MODES = ("growth", "push")
+from .runs import MODES, run_result
 
 #: sweep variable -> (run-file attribute, SI units, long name)
 RUN_VARIABLES = {
@@ -36,7 +38,7 @@ RUN_VARIABLES = {
     "particle_steps_per_s": ("particle_steps_per_s", "s-1", "particles x steps / wall time"),
     "particles": ("particles", "1", "number of grains"),
     "steps": ("steps", "1", "time steps of the run"),
-    "D_chamber": ("D_chamber", "m", "side of the cubic chamber"),
+    "D_chamber": ("D_chamber", "m", "width of the chamber"),
     "D_root": ("D_root", "m", "intruder diameter"),
     "D50": ("D50", "m", "median grain diameter"),
     "velocity": ("velocity", "m s-1", "tip velocity"),
@@ -44,17 +46,9 @@ RUN_VARIABLES = {
 }
 
 
-def read_run_attrs(path):
-    """The attributes of one run file (arrays are not loaded), plus its ``path``."""
-    with xr.open_dataset(path, engine=store.ENGINE) as ds:
-        attrs = dict(ds.attrs)
-    attrs["path"] = str(path)
-    for key in ("mode", "ratio"):
-        if key not in attrs:
-            raise ValueError(f"{path}: not a run file (no '{key}' attribute)")
-    if attrs["mode"] not in MODES:
-        raise ValueError(f"{path}: mode {attrs['mode']!r} is not one of {MODES}")
-    return attrs
+def read_run_attrs(path, rule=None):
+    """The attributes of one run file with its steady-state result, plus its ``path``."""
+    return run_result(path, rule)
 
 
 def unique_paths(paths):
@@ -98,33 +92,108 @@ def _variable(name, dims, data):
     return (dims, data, {"units": units, "long_name": long_name})
 
 
-def collect(run_paths, rtol=1e-6):
-    """Steady-state results of the sweep on a (ratio, mode) grid.
+def ensemble(means, sems):
+    """(mean, standard error, spread) of an ensemble of independent runs (one per packing).
 
-    run_paths: run files (growth and/or push); a file listed twice counts once. Two
-    different files at the same (ratio, mode) are an error (a sensitivity run belongs in
-    ``collect_sensitivity``). Returns a Dataset with coords ``ratio`` (D_root/D50,
-    sorted) and ``mode`` = (growth, push); every variable of
-    ``RUN_VARIABLES`` with dims (ratio, mode), NaN where no run exists; attribute
-    ``run_files``: JSON {"<mode>/<ratio>": path}.
+    The standard error combines the spread over the runs, s / sqrt(n), with the runs' own
+    SEMs, sqrt(sum sem_i^2) / n, in quadrature: the spread already contains the runs' noise,
+    so this errs on the safe side (by at most sqrt(2)), and one run keeps its own SEM."""
+    m = np.asarray(means, dtype=float)
+    e = np.asarray(sems, dtype=float)
+    n = len(m)
+    if n == 0:
+        return math.nan, math.nan, math.nan
+    own = math.sqrt(float(np.sum(e ** 2))) / n
+    if n == 1:
+        return float(m[0]), own, math.nan
+    spread = float(np.std(m, ddof=1))
+    return float(m.mean()), math.sqrt(spread ** 2 / n + own ** 2), spread
+
+
+#: per-run variables of dim ``run`` -> (result key, units, long name)
+PER_RUN = {
+    "run_mean_pressure": ("steady_mean_pressure", "Pa", "mean pressure over the run's window"),
+    "run_sem_pressure": ("steady_sem_pressure", "Pa", "its blocking standard error"),
+    "run_mean_force": ("steady_mean_force", "N", "mean force over the run's window"),
+    "steady_trend": ("steady_trend", "1", "relative change of the fitted line across the "
+                     "window"),
+    "steady_p_value": ("steady_p_value", "1", "p value of the window's slope (batch means)"),
+    "window_D_root": ("window_D_root", "1", "length of the steady window / D_root"),
+    "window_D50": ("window_D50", "1", "length of the steady window / D50"),
+    "travel_D_root": ("travel_D_root", "1", "final depth / D_root"),
+    "steady_start_depth_run": ("steady_start_depth", "m", "depth where the window starts"),
+    "max_overlap": ("max_overlap", "1", "largest grain overlap / R over the run"),
+    "wall_seconds_run": ("wall_seconds", "s", "wall-clock time of the run"),
+    "particles_run": ("particles", "1", "grains"),
+}
+
+
+def collect(run_paths, rule=None, rtol=1e-6):
+    """Steady-state results of the sweep on a (ratio, mode) grid, and per run.
+
+    run_paths: run files (growth and/or push); a file listed twice counts once; several
+    files at one (ratio, mode) form a seed ensemble. Returns a Dataset with coords
+    ``ratio`` (D_root/D50, sorted) and ``mode`` = (growth, push); the variables of
+    ``RUN_VARIABLES`` on (ratio, mode) from the steady runs only (NaN where none passed),
+    ``n_runs``, ``n_steady``, ``seed_spread_pressure``; dim ``run`` (coord ``run_file``,
+    with ``run_ratio``, ``run_mode``, ``run_seed``) with ``steady``, ``steady_reason`` and
+    ``PER_RUN``; attribute ``run_files``: JSON {"<mode>/<ratio>": [paths]}.
     """
-    runs = [read_run_attrs(p) for p in unique_paths(run_paths)]
+    runs = [read_run_attrs(p, rule) for p in unique_paths(run_paths)]
     ratios = group_values([r["ratio"] for r in runs], rtol)
-    data = {n: np.full((len(ratios), len(MODES)), np.nan) for n in RUN_VARIABLES}
-    where = {}
+    shape = (len(ratios), len(MODES))
+    data = {n: np.full(shape, np.nan) for n in RUN_VARIABLES}
+    n_runs = np.zeros(shape, dtype=np.int64)
+    n_steady = np.zeros(shape, dtype=np.int64)
+    spread = np.full(shape, np.nan)
+    groups = {}
     for r in runs:
         i, j = _index(ratios, float(r["ratio"]), rtol), MODES.index(r["mode"])
-        key = f"{r['mode']}/{ratios[i]:g}"
-        if key in where:
-            raise ValueError(f"two runs at D_root/D50 = {ratios[i]:g}, mode {r['mode']}: "
-                             f"{where[key]} and {r['path']}")
-        where[key] = r["path"]
+        groups.setdefault((i, j), []).append(r)
+    where = {}
+    for (i, j), group in groups.items():
+        where[f"{MODES[j]}/{ratios[i]:g}"] = [g["path"] for g in group]
+        n_runs[i, j] = len(group)
+        ok = [g for g in group if g["steady"]]
+        n_steady[i, j] = len(ok)
+        if not ok:
+            continue
         for name, (attr, _, _) in RUN_VARIABLES.items():
-            data[name][i, j] = _value(r, attr)
+            vals = [_value(g, attr) for g in ok]
+            if name in ("wall_seconds", "steps"):
+                data[name][i, j] = float(np.sum(vals))
+            else:
+                data[name][i, j] = float(np.mean(vals))
+        for what in ("pressure", "force"):
+            m, e, sp = ensemble([_value(g, f"steady_mean_{what}") for g in ok],
+                                [_value(g, f"steady_sem_{what}") for g in ok])
+            data[f"mean_{what}"][i, j], data[f"sem_{what}"][i, j] = m, e
+            if what == "pressure":
+                spread[i, j] = sp
     ds = xr.Dataset({n: _variable(n, ("ratio", "mode"), v) for n, v in data.items()},
                     coords={"ratio": ("ratio", ratios, {"units": "1",
                                                         "long_name": "D_root / D50"}),
                             "mode": ("mode", list(MODES), {"units": "1"})})
+    ds["n_runs"] = (("ratio", "mode"), n_runs, {"units": "1", "long_name": "run files"})
+    ds["n_steady"] = (("ratio", "mode"), n_steady, {
+        "units": "1", "long_name": "runs that passed the steady-state test (the entry rests "
+                                   "on these only)"})
+    ds["seed_spread_pressure"] = (("ratio", "mode"), spread, {
+        "units": "Pa", "long_name": "standard deviation of the steady runs' means (seeds)"})
+    ds = ds.assign_coords(
+        run_file=("run", [r["path"] for r in runs], {"units": "1"}),
+        run_ratio=("run", np.array([float(r["ratio"]) for r in runs]), {"units": "1"}),
+        run_mode=("run", [r["mode"] for r in runs], {"units": "1"}),
+        run_seed=("run", np.array([int(r.get("seed", 0)) for r in runs], dtype=np.int64),
+                  {"units": "1", "long_name": "sample.seed of the run's packing"}))
+    ds["steady"] = ("run", np.array([bool(r["steady"]) for r in runs], dtype=bool),
+                    {"units": "1", "long_name": "the run passed the steady-state test"})
+    ds["steady_reason"] = ("run", [r["steady_reason"] or "steady" for r in runs],
+                           {"units": "1",
+                            "long_name": "why the test failed (short window, trend)"})
+    for name, (key, units, long_name) in PER_RUN.items():
+        ds[name] = ("run", np.array([_value(r, key) for r in runs]),
+                    {"units": units, "long_name": long_name})
     ds.attrs["run_files"] = json.dumps(where, sort_keys=True)
     return ds
 
@@ -135,7 +204,7 @@ SENSITIVITY = {
 }
 
 
-def collect_sensitivity(run_paths, by="D_chamber", rtol=1e-6):
+def collect_sensitivity(run_paths, by="D_chamber", rule=None, rtol=1e-6):
     """Sensitivity runs (Fig. 5) on one axis.
 
     by="D_chamber": dim ``chamber_ratio`` = D_chamber / D_root (Fig. 5a);
@@ -148,7 +217,7 @@ def collect_sensitivity(run_paths, by="D_chamber", rtol=1e-6):
     if by not in SENSITIVITY:
         raise ValueError(f"by must be one of {sorted(SENSITIVITY)}, got {by!r}")
     dim, units, long_name = SENSITIVITY[by]
-    runs = [read_run_attrs(p) for p in unique_paths(run_paths)]
+    runs = [read_run_attrs(p, rule) for p in unique_paths(run_paths)]
     ratios = group_values([r["ratio"] for r in runs], rtol)
     modes = sorted({r["mode"] for r in runs})
     if len(ratios) > 1 or len(modes) > 1:
@@ -162,6 +231,8 @@ def collect_sensitivity(run_paths, by="D_chamber", rtol=1e-6):
     x = group_values([axis(r) for r in runs], rtol)
     names = [n for n in RUN_VARIABLES if n != by]
     data = {n: np.full(len(x), np.nan) for n in names}
+    steady = np.zeros(len(x), dtype=bool)
+    trend = np.full(len(x), np.nan)
     seen = {}
     for r in runs:
         k = _index(x, axis(r), rtol)
@@ -171,8 +242,14 @@ def collect_sensitivity(run_paths, by="D_chamber", rtol=1e-6):
         seen[k] = r["path"]
         for n in names:
             data[n][k] = _value(r, RUN_VARIABLES[n][0])
+        steady[k] = r["steady"]
+        trend[k] = _value(r, "steady_trend")
     ds = xr.Dataset({n: _variable(n, (dim,), v) for n, v in data.items()},
                     coords={dim: (dim, x, {"units": units, "long_name": long_name})})
+    ds["steady"] = ((dim,), steady, {"units": "1", "long_name": "the run passed the steady-state test "
+                                                  "(means of unsteady runs are shown open)"})
+    ds["steady_trend"] = ((dim,), trend, {"units": "1", "long_name": "relative change of "
+                                                     "the fitted line across the window"})
     ds.attrs.update(by=by, ratio=float(ratios[0]) if len(ratios) else math.nan,
                     mode=modes[0] if modes else "",
                     run_files=json.dumps([seen[k] for k in sorted(seen)]))

@@ -13,7 +13,7 @@ import numpy as np
 from . import simulate
 from .cell_list import build_pairs, cell_grid, cell_order, transpose_pairs
 from .history import NHIST, carry_history
-from .intruder import I_K, NACC, SLOT, empty_springs, no_intruder, padded
+from .intruder import A_SHAFT_FZ, A_TIP_FZ, I_K, NACC, SLOT, empty_springs, no_intruder, padded
 from .timestep import a_priori_time_step, critical_time_step
 from .walls import ABSENT, FIXED, SERVO
 
@@ -180,6 +180,7 @@ class System:
                                else float(servo_max_step))
         self.steps = 0
         self.time = 0.0
+        self.pressure_context = None  # set by a penetration: names its pressure in errors
         self.rebuilds = 0
         self.info = np.zeros(4)
         # active zone (off: zone_every = 0) and per-grain frozen / wake flags
@@ -380,13 +381,7 @@ class System:
             crit = "unknown (state not finite)"
         vmax = float(np.nanmax(np.abs(self.vel))) if self.vel.size else 0.0
         if self.intr[0] != 0.0 and self.intr[7] != 0.0:
-            v = abs(self.intr[7])
-            r_tip = self.intr[4]
-            what += (f"; the intruder tip moves at {v:g} m/s (penetration.velocity): a grain "
-                     f"struck at that speed overlaps it by about {v:g} x sqrt(m / Kn), "
-                     f"{v * math.sqrt(1.0 / (self.inv_m.max() * self.law.Ec * self.rad.min())):.3g} m "
-                     f"for the lightest grain, against a tip radius of {r_tip:.3g} m: lower "
-                     f"penetration.velocity, or allow deeper overlaps (penetration.max_overlap)")
+            what += self._intruder_causes()
         raise InstabilityError(
             f"the run blew up at step {self.steps} (t = {self.time:.4e} s): {what}. "
             f"dt = {self.dt:.3e} s, critical step of the current network {crit}, largest "
@@ -394,6 +389,43 @@ class System:
             f"{float(np.max(np.abs(self.walls.vel))):.3e} m/s. Likely cause: the time step "
             f"is too large (lower dt or the safety factor) or a wall/intruder moves too fast "
             f"for the contact stiffness (lower the velocity).")
+
+    def _intruder_causes(self):
+        """The two causes of a deep overlap in a penetration, with their sizes: the speed of
+        the tip (a struck grain overlaps by v sqrt(m / Kn)) and the pressure (a grain of
+        radius R carrying p (2R)^2 overlaps its neighbours by about 4 p R / Ec, i.e. 4 p / Ec
+        of its radius), with the distance from the tip to the bottom wall (soil trapped
+        between them is compressed without end)."""
+        v = abs(self.intr[7])
+        r_min = self.rad.min()
+        dv = v * math.sqrt(1.0 / (self.inv_m.max() * self.law.Ec * r_min)) / r_min
+        msg = (f"; the intruder tip moves at {v:g} m/s (penetration.velocity): a grain "
+               f"struck at that speed overlaps by about v sqrt(m / Kn) = {dv:.3g} of its "
+               f"radius (lightest grain)")
+        ctx = getattr(self, "pressure_context", None)
+        n_acc = self.acc[NACC] if self.acc.size > NACC else 0.0
+        if ctx and n_acc > 0:
+            f_tip = self.acc[A_TIP_FZ] / n_acc
+            f_shaft = self.acc[A_SHAFT_FZ] / n_acc
+            f = f_tip if ctx["mode"] == "growth" else f_tip + f_shaft
+            p = f / ctx["area"]
+            gap = float(self.intr[3] - self.walls.pos[4])
+            msg += (f"; the penetration pressure is {p / 1e6:.3g} MPa: grains pressed that "
+                    f"hard overlap by about 4 p / Ec = {4.0 * p / self.law.Ec:.3g} of their "
+                    f"radius; the tip is {gap / ctx['d_root']:.3g} D_root = "
+                    f"{gap / ctx['d50']:.3g} D50 above the bottom wall, bottom wall stress "
+                    f"{self.walls.force[4] / max(self._wall_area(4), 1e-300) / 1e3:.4g} kPa")
+        msg += (". If the pressure term is the larger, the soil is being compressed (a closed "
+                "rigid chamber, or soil trapped between the tip and the bottom wall): use a "
+                "wider or taller chamber (chamber.per_root / per_d50, chamber.bottom_margin), "
+                "lateral_servo walls, or allow deeper overlaps (penetration.max_overlap); if "
+                "the speed term is, lower penetration.velocity")
+        return msg
+
+    def _wall_area(self, w):
+        lx, ly, lz = (self.walls.pos[1] - self.walls.pos[0], self.walls.pos[3] -
+                      self.walls.pos[2], self.walls.pos[5] - self.walls.pos[4])
+        return (ly * lz, ly * lz, lx * lz, lx * lz, lx * ly, lx * ly)[w]
 
     def set_intruder(self, intr, slots):
         """Replace the intruder (e.g. by its sphere-chain version); springs start afresh."""

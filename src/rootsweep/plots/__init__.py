@@ -8,7 +8,7 @@ run, no sensitivity runs, ...) leaves that curve out and says so on the panel.
     fig5_sensitivity(sweep_path, out)          Fig. 5: force vs D_chamber/D_root; vs velocity
     fig6_force_pressure(sweep_path, out)       Fig. 6: force and pressure vs D_root/D50
     fig7_contact_forces(packing_path, out, sweep_path=None)   Fig. 7: contact-force PDF
-    fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8))    Fig. 8: pressure vs depth
+    fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None)   Fig. 8
     fig_speed(sweep_path, out)                 wall time and particle-steps/s of the runs
     make_all(sweep_path, run_paths, packing_path, out_dir)    all of them, standard names
 """
@@ -37,7 +37,8 @@ def make_all(sweep_path, run_paths, packing_path, out_dir):
     made = {
         "fig5": fig5_sensitivity(sweep_path, out_dir / FIGURE_NAMES["fig5"]),
         "fig6": fig6_force_pressure(sweep_path, out_dir / FIGURE_NAMES["fig6"]),
-        "fig8": fig8_growth_vs_push(run_paths, out_dir / FIGURE_NAMES["fig8"]),
+        "fig8": fig8_growth_vs_push(run_paths, out_dir / FIGURE_NAMES["fig8"],
+                                    sweep_path=sweep_path),
         "speed": fig_speed(sweep_path, out_dir / FIGURE_NAMES["speed"]),
     }
     if packing_path is not None:

@@ -26,10 +26,17 @@ def fig5_sensitivity(sweep_path, out):
             continue
         x = ds[dim].values
         ratio = ds.attrs.get(prefix + "ratio", np.nan)
-        ax.errorbar(x, ds[name].values, yerr=ds[prefix + "sem_force"].values, fmt="o-",
-                    color=COLOURS["growth"], capsize=3,
-                    label=f"{ds.attrs.get(prefix + 'mode', '')}, "
-                          f"$D_{{root}}/D_{{50}}$ = {ratio:g}")
+        y, e = ds[name].values, ds[prefix + "sem_force"].values
+        ok = ds[prefix + "steady"].values.astype(bool) if prefix + "steady" in ds \
+            else np.ones(len(x), bool)
+        ax.plot(x, y, "-", color=COLOURS["growth"], lw=0.8)
+        if ok.any():
+            ax.errorbar(x[ok], y[ok], yerr=e[ok], fmt="o", color=COLOURS["growth"], capsize=3,
+                        label=f"{ds.attrs.get(prefix + 'mode', '')}, "
+                              f"$D_{{root}}/D_{{50}}$ = {ratio:g}, steady")
+        if (~ok).any():
+            ax.plot(x[~ok], y[~ok], "o", mfc="none", color=COLOURS["growth"],
+                    label="not steady (mean of a window that failed the test)")
         ax.axvline(chosen, color="0.5", ls=":", lw=1, label=f"paper's choice: {chosen:g}")
         if dim == "sensitivity_velocity" and np.nanmax(x) / np.nanmin(x) > 20:
             ax.set_xscale("log")

@@ -15,7 +15,26 @@ from ._common import COLOURS, MARKERS, new_figure, note, read, save
 REGIMES = {"small": ("#7048e8", "-"), "large": ("#1c7ed6", "--")}
 
 
+def _unsteady(ax, ds, var, scale):
+    """Runs that failed the steady-state test, as open markers at their window mean (not in
+    the table, the fits or the headlines)."""
+    if "run" not in ds.dims:
+        return
+    bad = ~ds["steady"].values.astype(bool)
+    if not bad.any():
+        return
+    y = ds["run_" + var].values[bad] * scale
+    x = ds["run_ratio"].values[bad]
+    modes = ds["run_mode"].values[bad]
+    for mode in ("growth", "push"):
+        k = (modes == mode) & np.isfinite(y) & (y > 0)
+        if k.any():
+            ax.plot(x[k], y[k], MARKERS[mode], mfc="none", color=COLOURS[mode], ms=6,
+                    label=f"{mode}, not steady ({int(k.sum())} runs)")
+
+
 def _points(ax, ds, var, scale):
+    _unsteady(ax, ds, var, scale)
     drawn = False
     for mode in ("growth", "push"):
         if mode not in ds["mode"].values:

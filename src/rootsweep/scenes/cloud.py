@@ -40,15 +40,31 @@ def lattice_cloud(radii, rng, gap=0.05):
     2 R_max (1 + gap), jittered inside their cells (never overlapping).
 
     Returns (positions, box side); the box is [0, side]^3."""
+    pos, side, _ = lattice_box_cloud(radii, rng, 1.0, gap)
+    return pos, side
+
+
+def lattice_box_cloud(radii, rng, aspect=1.0, gap=0.05, porosity=0.4):
+    """As lattice_cloud, in a box whose compacted shape is height / width = aspect.
+
+    The servo walls close in on the cloud at about one speed each (their speed is capped),
+    so the cloud must exceed the compacted box by the same distance along every axis, not
+    by the same factor: m x m x (m + dz) sites, dz = round((aspect - 1) W / s), with W the
+    compacted width the solid volume gives at `porosity` and s the lattice spacing.
+    Returns (positions, width, height); the box is [0, width]^2 x [0, height]."""
     n = len(radii)
     rmax = float(np.max(radii))
     s = 2.0 * rmax * (1.0 + gap)
-    m = int(math.ceil(n ** (1.0 / 3.0) - 1e-9))
-    while m ** 3 < n:
+    solid = float(np.sum(4.0 / 3.0 * math.pi * np.asarray(radii, float) ** 3))
+    width = (solid / (1.0 - porosity) / aspect) ** (1.0 / 3.0)
+    dz = max(0, int(round((aspect - 1.0) * width / s))) if aspect > 1.0 else 0
+    m = 1
+    while m * m * (m + dz) < n:
         m += 1
-    sites = rng.permutation(m ** 3)[:n]
-    k = np.stack(np.unravel_index(sites, (m, m, m)), axis=1).astype(float)
+    mz = m + dz
+    sites = rng.permutation(m * m * mz)[:n]
+    k = np.stack(np.unravel_index(sites, (m, m, mz)), axis=1).astype(float)
     free = 0.5 * s - radii[:, None]  # room for jitter inside the cell
     jitter = rng.uniform(-1.0, 1.0, size=(n, 3)) * free
     pos = (k + 0.5) * s + jitter
-    return pos, m * s
+    return pos, m * s, mz * s

@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from ..analysis.steady_state import steady_mean
+from ..analysis.steady_state import SteadyRule, steady_test
 from ..dem import diagnostics as dg
 from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_R, I_VSHAFT,
                             I_VTIP, I_ZTIP, I_ZTOP, NACC, intruder_contacts)
@@ -27,6 +27,54 @@ from ..dem.timestep import critical_time_step
 
 REPRESENTATIONS = ("analytic", "sphere_chain")
 from ..dem.walls import FIXED
+
+
+WALL_TYPES = ("fixed", "servo", "lateral_servo")
+
+
+def set_chamber_walls(system, walls, pressure):
+    """The chamber's boundary type: 'fixed' (the paper's six rigid walls; BC3-like in a
+    calibration chamber's terms), 'lateral_servo' (the four side walls held at the confining
+    pressure, base and top fixed: BC1-like) or 'servo' (all six at the pressure)."""
+    if walls == "fixed":
+        system.walls.fix()
+    elif walls == "servo":
+        system.walls.servo(pressure)
+    elif walls == "lateral_servo":
+        system.walls.fix((4, 5))
+        system.walls.servo(pressure, (0, 1, 2, 3))
+    else:
+        raise ConfigError(f"penetration.walls = {walls!r}: allowed "
+                          f"{', '.join(repr(w) for w in WALL_TYPES)}")
+
+
+def travel_limit(pen, d_root, d50, gap):
+    """The travel limit [m] of a penetration section, for a tip `gap` m above the bottom
+    wall: max_travel (per_root D_root or per_d50 D50 by regime), checked to leave its bottom
+    margin; or depth_fraction x gap when max_travel is null."""
+    mt = pen.get("max_travel")
+    if not mt:
+        return pen["depth_fraction"] * gap
+    large = d_root >= mt["ratio_split"] * d50
+    travel = mt["per_root"] * d_root if large else mt["per_d50"] * d50
+    margin = mt["bottom_margin_root"] * d_root if large else mt["bottom_margin_d50"] * d50
+    if travel + margin > gap:
+        raise ConfigError(
+            f"penetration.max_travel: the travel {travel:.4g} m plus the bottom margin "
+            f"{margin:.4g} m exceed the {gap:.4g} m from the tip to the bottom wall "
+            f"({gap / d_root:.3g} D_root, {gap / d50:.3g} D50): compact a taller chamber "
+            f"(sample.H_chamber, sample.intruder.tip_height) or lower the travel")
+    return travel
+
+
+def stop_rule(pen):
+    """(SteadyRule, check_every) of the penetration's stop section, or (None, 0)."""
+    st = pen.get("stop")
+    if not st:
+        return None, 0
+    st = dict(st)
+    every = st.pop("check_every")
+    return SteadyRule.from_config(st), every
 
 
 def tip_contact_forces(system):
@@ -44,8 +92,14 @@ def inertial_number(velocity, d_root, d50, density, pressure):
 def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
               chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
-              active_zone=None):
-    """Drive the intruder of a System (compacted around it) down by `depth`.
+              active_zone=None, stop_rule=None, check_every=10):
+    """Drive the intruder of a System (compacted around it) down, at most by `depth`.
+
+    Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
+    series is tested every `check_every` records and the run stops as soon as it passes
+    (stop_reason 'steady'); otherwise, or if it never passes, it stops at `depth`
+    (stop_reason 'max_travel'). The run returns raw series only: the steady start, mean,
+    SEM and verdict are the analysis' (analysis/runs.py), which may apply other thresholds.
 
     representation: 'analytic' (cone + cylinder) or 'sphere_chain' (the paper's shaft of
     spheres of diameter D_root at spacing chain_spacing x D_root; the springs of the
@@ -126,12 +180,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
                           az["wake_fraction"] * velocity, az["every"])
     else:
         s.set_active_zone(None, 0, 0, 0)
-    if walls == "fixed":
-        s.walls.fix()
-    elif walls == "servo":
-        s.walls.servo(pressure)
-    else:
-        raise ConfigError(f"penetration.walls = {walls!r}: allowed 'fixed' or 'servo'")
+    set_chamber_walls(s, walls, pressure)
     s.walls.mode[:] = np.where(s.walls.mode == 1, 1, FIXED)
     area = math.pi * d_root ** 2 / 4.0
     nsteps_total = int(math.ceil(depth / (velocity * s.dt)))
@@ -140,15 +189,17 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     rec["wall_stress"] = []
     tip_forces, tip_time = [], []
     t0 = time.perf_counter()
-    steps0 = s.steps
+    steps0, time0 = s.steps, s.time
     done = 0
+    stop_reason = "max_travel"
+    s.pressure_context = dict(d_root=d_root, d50=d50, area=area, mode=mode)
     while done < nsteps_total:
         k = min(record_every, nsteps_total - done)
         s.acc[:] = 0.0
         s.run(k)
         done += k
         nacc = s.acc[NACC]
-        rec["time"].append(s.steps * s.dt)
+        rec["time"].append(s.time - time0)
         rec["depth"].append(z0 - s.intr[I_ZTIP])
         rec["tip_force"].append(s.acc[A_TIP_FX + 2] / nacc)
         rec["shaft_force"].append(s.acc[A_SHAFT_FX + 2] / nacc)
@@ -163,24 +214,27 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         tip_time.append(np.full(len(f), len(rec["time"]) - 1))
         if progress is not None:
             progress(s, rec, nsteps_total, done)
+        nrec = len(rec["time"])
+        if stop_rule is not None and nrec % check_every == 0:
+            force = np.asarray(rec["tip_force"])
+            if mode == "push":
+                force = force + np.asarray(rec["shaft_force"])
+            if steady_test(rec["depth"], force / area, d_root, d50, stop_rule)["steady"]:
+                stop_reason = "steady"
+                break
+    s.pressure_context = None
     wall = time.perf_counter() - t0
     rec = {k: np.asarray(v) for k, v in rec.items()}
     tip = rec["tip_force"]
     total = tip + rec["shaft_force"]
     force = tip if mode == "growth" else total
-    pressure_series = force / area
-    k0, mean_p, sem_p = steady_mean(pressure_series)
-    _, mean_f, sem_f = steady_mean(force)
     tip_forces = np.concatenate(tip_forces) if tip_forces else np.zeros(0)
     tip_time = np.concatenate(tip_time).astype(np.int64) if tip_time else np.zeros(0, int)
-    steady_tip = tip_forces[tip_time >= k0]
     return dict(
-        records=rec, pressure=pressure_series, tip_pressure=tip / area,
+        records=rec, pressure=force / area, tip_pressure=tip / area,
         total_pressure=total / area, tip_contact_force=tip_forces,
-        tip_contact_record=tip_time, steady_start_index=int(k0),
-        steady_start_depth=float(rec["depth"][k0]), steady_mean_pressure=mean_p,
-        steady_sem_pressure=sem_p, steady_mean_force=mean_f, steady_sem_force=sem_f,
-        mean_tip_contact_force=float(steady_tip.mean()) if len(steady_tip) else 0.0,
+        tip_contact_record=tip_time, stop_reason=stop_reason, max_travel=float(depth),
+        tip_start_gap=float(z0 - wp[4]),
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
         representation=representation, dt=s.dt, density_scale=density_scale,

@@ -80,7 +80,7 @@ def refined_counts(smp, intruder_volume):
     """Grains per shell and their radii (same PSD shape, scaled per shell)."""
     edges, scales = shell_layout(smp)
     side = smp["D_chamber"]
-    vol = shell_areas(edges, side) * side
+    vol = shell_areas(edges, side) * float(smp.get("H_chamber") or side)
     vol[0] -= intruder_volume
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
@@ -92,11 +92,12 @@ def refined_counts(smp, intruder_volume):
 def refined_cloud(smp, intruder_volume, rng):
     """Loose non-overlapping cloud of the refined sample.
 
-    Returns (positions, radii, shell index per grain, box side); the box is [0, side]^3
-    with the intruder axis through its centre."""
+    Returns (positions, radii, shell index per grain, box width, box height); the box is
+    [0, width]^2 x [0, height] with the intruder axis through its centre."""
     edges, scales, counts = refined_counts(smp, intruder_volume)
     radii = [psd_radii(int(c), smp["psd"], smp["D50"], rng) * s for c, s in zip(counts, scales)]
     dc = smp["D_chamber"]
+    aspect = float(smp.get("H_chamber") or dc) / dc
     # box scale: enough lattice sites in every shell (a shell holds about its volume
     # divided by the cell volume, less the cells cut by its boundaries)
     expand = 1.0
@@ -108,16 +109,16 @@ def refined_cloud(smp, intruder_volume, rng):
     expand *= 1.05
     for _ in range(40):
         side = expand * dc
-        placed = _place(radii, edges * expand, side, rng)
+        placed = _place(radii, edges * expand, side, aspect * side, rng)
         if placed is not None:
             pos, rad, shell = placed
-            return pos, rad, shell, side
+            return pos, rad, shell, side, aspect * side
         expand *= 1.08
     raise ConfigError("sample.refinement: could not lay out the loose cloud (shells too "
                       "thin for their grains); raise refinement.layers")
 
 
-def _place(radii, edges, side, rng):
+def _place(radii, edges, side, height, rng):
     """Lattice sites per shell; None if some shell has too few."""
     centre = 0.5 * side
     pos_all, rad_all, shell_all = [], [], []
@@ -127,7 +128,9 @@ def _place(radii, edges, side, rng):
             continue
         s = 2.0 * float(r.max()) * (1.0 + GAP)
         m = int(math.floor(side / s))
+        mz = int(math.floor(height / s))
         g = (np.arange(m) + 0.5) * s
+        gz = (np.arange(mz) + 0.5) * s
         x, y = np.meshgrid(g, g, indexing="ij")
         rho = np.hypot(x - centre, y - centre).ravel()
         half_diag = s / math.sqrt(2.0)
@@ -135,13 +138,13 @@ def _place(radii, edges, side, rng):
         if k > 0:
             ok &= rho - half_diag >= edges[k]
         cols = np.flatnonzero(ok)
-        nsites = len(cols) * m
+        nsites = len(cols) * mz
         if nsites < n:
             return None
         sites = rng.permutation(nsites)[:n]
-        col, iz = cols[sites // m], sites % m
+        col, iz = cols[sites // mz], sites % mz
         ix, iy = np.unravel_index(col, (m, m))
-        cell = np.stack([g[ix], g[iy], g[iz]], axis=1)
+        cell = np.stack([g[ix], g[iy], gz[iz]], axis=1)
         free = 0.5 * s - r[:, None]
         pos_all.append(cell + rng.uniform(-1.0, 1.0, size=(n, 3)) * free)
         rad_all.append(r)

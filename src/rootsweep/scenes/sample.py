@@ -1,4 +1,8 @@
-"""The paper's soil sample: a loose cloud in a cubic chamber, compacted isotropically.
+"""The paper's soil sample: a loose cloud in a chamber, compacted isotropically.
+
+The chamber is D_chamber wide (x, y) and H_chamber tall (z; the paper's cube when not
+given); an intruder's tip sits on the axis at tip_height above the bottom wall (the paper's
+centre when not given), so a long penetration can have room below the tip.
 
 Protocol (as Yade users reach a target porosity, e.g. Yade's triaxial tutorial):
 1. servo all six walls to the confining pressure with the contact friction
@@ -20,7 +24,7 @@ import numpy as np
 from ..dem import diagnostics as dg
 from ..dem.intruder import intruder_gap, make_intruder
 from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Walls
-from .cloud import lattice_cloud, psd_radii
+from .cloud import lattice_box_cloud, psd_radii
 from .compaction import is_equilibrated
 from .refinement import refined_counts, refined_cloud
 
@@ -32,14 +36,31 @@ def law_from(cfg_contact, phi_c_deg=None):
     return ContactLaw(**c)
 
 
+def chamber_height(smp):
+    """Height of the chamber [m]: sample.H_chamber, or D_chamber (a cube)."""
+    return float(smp.get("H_chamber") or smp["D_chamber"])
+
+
+def tip_height(smp):
+    """Height of the intruder tip above the bottom wall [m] (default: half the height)."""
+    h = chamber_height(smp)
+    it = smp.get("intruder") or {}
+    z = it.get("tip_height")
+    z = 0.5 * h if z is None else float(z)
+    if not (0.0 < z < h):
+        raise ConfigError(f"sample.intruder.tip_height = {z:.4g} m must lie inside the "
+                          f"chamber, in (0, {h:.4g}) m (sample.H_chamber)")
+    return z
+
+
 def intruder_volume(smp):
-    """Volume of the intruder inside the chamber (tip at the centre, shaft to the top)."""
+    """Volume of the intruder inside the chamber (tip at tip_height, shaft to the top)."""
     it = smp.get("intruder")
     if not it:
         return 0.0
     r = 0.5 * it["ratio"] * smp["D50"]
     h = r / math.tan(math.radians(it["half_angle_deg"]))
-    length = 0.5 * smp["D_chamber"]
+    length = chamber_height(smp) - tip_height(smp)
     if h >= length:
         return math.pi * (length * math.tan(math.radians(it["half_angle_deg"]))) ** 2 * length / 3
     return math.pi * r * r * (h / 3.0 + (length - h))
@@ -52,7 +73,7 @@ def grain_count(smp):
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
     v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
-    v_free = smp["D_chamber"] ** 3 - intruder_volume(smp)
+    v_free = smp["D_chamber"] ** 2 * chamber_height(smp) - intruder_volume(smp)
     return max(2, int(round((1.0 - smp["porosity"]) * v_free / v_mean)))
 
 
@@ -60,36 +81,34 @@ def intruder_params(smp, centre):
     """Intruder vector for the sample's intruder, tip at `centre`, at rest."""
     it = smp["intruder"]
     return make_intruder(centre[:2], centre[2], it["ratio"] * smp["D50"],
-                         it["half_angle_deg"], centre[2] + 1e3 * smp["D_chamber"])
+                         it["half_angle_deg"], centre[2] + 1e3 * chamber_height(smp))
 
 
 def loose_cloud(smp):
-    """A non-overlapping cloud filling a box larger than the chamber; with an intruder,
-    the grains that would overlap it are left out (it sits at the centre of the box)."""
+    """A non-overlapping cloud filling a box larger than the chamber (same aspect); with an
+    intruder, the grains that would overlap it are left out (its axis runs through the
+    centre of the box, its tip at tip_height above the bottom of the compacted box).
+
+    Returns (positions, radii, box sides (3,), intruder vector or None)."""
     rng = np.random.default_rng(smp["seed"])
-    intr = None
+    aspect = chamber_height(smp) / smp["D_chamber"]
     if smp.get("refinement"):
-        # graded grains, coarser away from the axis (refinement.py); the intruder axis
-        # runs through the centre of the box
-        pos, rad, _, side = refined_cloud(smp, intruder_volume(smp), rng)
-        if smp.get("intruder"):
-            intr = intruder_params(smp, np.full(3, 0.5 * side))
-            free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
-                             for p, r in zip(pos, rad)])
-            pos, rad = pos[free], rad[free]
-        return pos, rad, side, intr
-    n = grain_count(smp)
-    rad = psd_radii(n, smp["psd"], smp["D50"], rng)
+        # graded grains, coarser away from the axis (refinement.py)
+        pos, rad, _, side, height = refined_cloud(smp, intruder_volume(smp), rng)
+    else:
+        rad = psd_radii(grain_count(smp), smp["psd"], smp["D50"], rng)
+        pos, side, height = lattice_box_cloud(rad, rng, aspect)
+    sides = np.array([side, side, height])
+    intr = None
     if smp.get("intruder"):
-        # enlarge the cloud by the intruder's share, then cut the intruder out of it
-        pos, side = lattice_cloud(rad, rng)
-        intr = intruder_params(smp, np.full(3, 0.5 * side))
+        # the walls close in by about the same distance from each side (their speed is
+        # capped), so the tip keeps its distance to the bottom wall plus that excess
+        z = 0.5 * (height - chamber_height(smp)) + tip_height(smp)
+        intr = intruder_params(smp, np.array([0.5 * side, 0.5 * side, z]))
         free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
                          for p, r in zip(pos, rad)])
         pos, rad = pos[free], rad[free]
-    else:
-        pos, side = lattice_cloud(rad, rng)
-    return pos, rad, side, intr
+    return pos, rad, sides, intr
 
 
 class Compaction:
@@ -118,11 +137,11 @@ class Compaction:
     def run(self):
         smp = self.smp
         t0 = time.perf_counter()
-        pos, rad, side, intr = loose_cloud(smp)
+        pos, rad, sides, intr = loose_cloud(smp)
         p = smp["pressure"]
         phi = smp["compaction"]["friction_start_deg"]
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
-                   walls=Walls.box(0.0, side), damping=smp["damping"], safety=smp["safety"],
+                   walls=Walls.box(0.0, sides), damping=smp["damping"], safety=smp["safety"],
                    intruder=intr)
         s.walls.servo(p)
         s.servo_max_step = min(s.servo_max_step, smp["compaction"]["max_wall_speed"] * s.dt)

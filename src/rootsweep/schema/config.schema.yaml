@@ -9,7 +9,8 @@ properties:
     default: {}
     properties:
       D50: {type: number, exclusiveMinimum: 0, default: 0.001, description: median grain diameter}
-      D_chamber: {type: number, exclusiveMinimum: 0, default: 0.015, description: side of the cubic chamber}
+      D_chamber: {type: number, exclusiveMinimum: 0, default: 0.015, description: width of the chamber (x and y)}
+      H_chamber: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "height of the chamber (z); null: D_chamber (the paper's cube)"}
       psd:
         type: object
         additionalProperties: false
@@ -49,13 +50,14 @@ properties:
           max_steps: {type: integer, minimum: 1000, default: 3000000}
           max_wall_speed: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "cap of the servo walls' speed [m/s]: faster walls fling grains into each other (and into a thin intruder)"}
       intruder:
-        description: "compact the sample around the intruder (tip at the centre, shaft up through the top wall)"
+        description: "compact the sample around the intruder (tip at tip_height, by default the centre; shaft up through the top wall)"
         type: [object, "null"]
         default: null
         additionalProperties: false
         properties:
           ratio: {type: number, exclusiveMinimum: 0, description: D_root / D50}
           half_angle_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 30.0, description: "half the aperture, the paper's aperture being 60 deg"}
+          tip_height: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "height of the tip above the bottom wall [m]; null: half the chamber height (the paper's centre)"}
         required: [ratio]
       refinement:
         description: "particle refinement (scenes/refinement.py): the PSD within R_ref = max(per_root D_root, per_d50 D50, D_root/2 + 2 D50) of the intruder axis, coaxial shells of coarser grains beyond (scale min(factor^k, max_scale), each shell `layers` of its grain diameters thick, every shell at the target porosity); null: one grain size everywhere"
@@ -88,7 +90,32 @@ properties:
       density_scale: {type: number, exclusiveMinimum: 0, maximum: 1000000, default: 1.0, description: "mass scaling of the grains (dt grows as its square root); admitted while the scaled inertial number stays below inertial_bound"}
       inertial_bound: {type: number, exclusiveMinimum: 0, default: 0.1, description: "quasi-static bound on the inertial number I = (v / D_root) D50 sqrt(rho / p) of a density-scaled run"}
       chain_spacing: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25, description: "sphere_chain: distance between chain-sphere centres, a fraction of D_root"}
-      depth_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "penetration depth as a fraction of the distance from the start (chamber centre) to the bottom wall"}
+      depth_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "used when max_travel is null: the travel limit as a fraction of the distance from the start to the bottom wall"}
+      max_travel:
+        description: "travel limit: per_root x D_root for D_root/D50 >= ratio_split, per_d50 x D50 below; it must leave bottom_margin between the tip and the bottom wall; null: depth_fraction"
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        properties:
+          per_root: {type: number, exclusiveMinimum: 0, default: 3.0}
+          per_d50: {type: number, exclusiveMinimum: 0, default: 30.0}
+          ratio_split: {type: number, exclusiveMinimum: 0, default: 1.0}
+          bottom_margin_root: {type: number, minimum: 0, default: 1.0, description: "room left below the tip at the end of the travel, in D_root (D_root/D50 >= ratio_split)"}
+          bottom_margin_d50: {type: number, minimum: 0, default: 5.0, description: "room left below the tip at the end of the travel, in D50 (D_root/D50 < ratio_split)"}
+      stop:
+        description: "travel until steady: every check_every records the pressure series is tested (analysis/steady_state.py, these thresholds) and the run stops once it passes; null: always travel to the limit. The analysis applies its own thresholds (section steady of the workflow config) to the stored series"
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        properties:
+          check_every: {type: integer, minimum: 1, default: 10}
+          min_travel_root: {type: number, exclusiveMinimum: 0, default: 1.0}
+          min_travel_d50: {type: number, exclusiveMinimum: 0, default: 10.0}
+          ratio_split: {type: number, exclusiveMinimum: 0, default: 1.0}
+          alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+          trend_tol: {type: number, exclusiveMinimum: 0, default: 0.05}
+          min_records: {type: integer, minimum: 3, default: 20}
+          batches: {type: integer, minimum: 3, default: 10}
       record_every: {type: integer, minimum: 1, default: 200}
       active_zone:
         description: "freeze grains far from the tip (dem/simulate.py): grains farther than max(per_root D_root, per_d50 D50) from the apex and slower than freeze_fraction x velocity stop being integrated; they wake when a neighbour is faster than wake_fraction x velocity, when they touch the intruder, or when the tip comes near (checked every `every` steps); null: every grain integrated"
@@ -101,7 +128,7 @@ properties:
           freeze_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
           wake_fraction: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.03}
           every: {type: integer, minimum: 1, maximum: 100000, default: 50}
-      walls: {type: string, enum: [fixed, servo], default: fixed}
+      walls: {type: string, enum: [fixed, servo, lateral_servo], default: fixed, description: "chamber boundary: fixed (six rigid walls, the paper; BC3-like), lateral_servo (side walls at the confining pressure, base and top fixed; BC1-like), servo (all six at the pressure)"}
       max_overlap: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.5, description: "an overlap deeper than this fraction of the smaller radius (grain-grain, chain sphere) or of the grain radius (walls, cone, analytic shaft) stops the run"}
   bench:
     type: object

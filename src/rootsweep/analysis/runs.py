@@ -1,0 +1,64 @@
+"""One penetration run file -> its steady-state result (computed here, never stored by the
+simulation).
+
+A run file holds raw series (depth, tip and shaft force, pressure, tip contact forces,
+largest overlap, ...) and provenance attributes. ``run_result`` applies the steady-state
+test (``steady_state.steady_test`` with a ``SteadyRule``) to the pressure series and
+returns the file's attributes together with the results, under the names the sweep and
+the speed-against-error tables use:
+
+    steady (bool), steady_reason, steady_trend, steady_p_value, window_D_root, window_D50,
+    steady_start_depth, steady_mean_pressure, steady_sem_pressure, steady_mean_force,
+    steady_sem_force, mean_tip_contact_force (grain-tip normal force over the window),
+    max_overlap (largest over the run), travel (final depth).
+
+Changing the rule changes these and nothing upstream: the workflow's ``analyse`` rule is
+the only job that reads it.
+"""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from .. import store
+from .steady_state import SteadyRule, steady_test
+
+MODES = ("growth", "push")
+
+
+def run_result(path, rule=None):
+    """Attributes of a run file plus its steady-state result (see module doc)."""
+    rule = SteadyRule() if rule is None else rule
+    with xr.open_dataset(path, engine=store.ENGINE) as ds:
+        attrs = dict(ds.attrs)
+        for key in ("mode", "ratio"):
+            if key not in attrs:
+                raise ValueError(f"{path}: not a run file (no '{key}' attribute)")
+        if attrs["mode"] not in MODES:
+            raise ValueError(f"{path}: mode {attrs['mode']!r} is not one of {MODES}")
+        depth = ds["depth"].values.astype(float)
+        pressure = ds["pressure"].values.astype(float)
+        overlap = ds["max_overlap"].values.astype(float) if "max_overlap" in ds else None
+        f_tip = ds["tip_contact_force"].values.astype(float) \
+            if "tip_contact_force" in ds else np.zeros(0)
+        f_rec = ds["tip_contact_record"].values.astype(np.int64) \
+            if "tip_contact_record" in ds else np.zeros(0, np.int64)
+    d_root, d50 = float(attrs["D_root"]), float(attrs["D50"])
+    area = math.pi * d_root ** 2 / 4.0
+    attrs["path"] = str(path)
+    if len(pressure) == 0:
+        raise ValueError(f"{path}: the run has no records")
+    r = steady_test(depth, pressure, d_root, d50, rule)
+    in_window = f_rec >= r["start"]
+    attrs.update(
+        steady=bool(r["steady"]), steady_reason=r["reason"], steady_trend=r["trend"],
+        steady_p_value=r["p_value"], window_D_root=r["window_D_root"],
+        window_D50=r["window_D50"], steady_start_depth=r["start_depth"],
+        steady_mean_pressure=r["mean"], steady_sem_pressure=r["sem"],
+        steady_mean_force=r["mean"] * area, steady_sem_force=r["sem"] * area,
+        mean_tip_contact_force=float(f_tip[in_window].mean()) if in_window.any() else math.nan,
+        max_overlap=float(np.max(overlap)) if overlap is not None and len(overlap) else math.nan,
+        travel=float(depth[-1]), travel_D_root=float(depth[-1]) / d_root,
+        travel_D50=float(depth[-1]) / d50)
+    return attrs

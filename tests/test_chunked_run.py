@@ -1,0 +1,122 @@
+"""Travel until steady: a tall chamber, the travel limit, and a run that stops as soon as
+its pressure passes the steady-state test, or at the limit with the verdict 'not steady'.
+
+The sample is small and loosely compacted (CI); what is tested is the stopping logic and
+the geometry, not the value of the pressure."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rootsweep import config as cfgmod
+from rootsweep.analysis.steady_state import SteadyRule, steady_test
+from rootsweep.dem.intruder import I_ZTIP
+from rootsweep.dem.system import ConfigError
+from rootsweep.scenes.penetration import penetrate, stop_rule, travel_limit
+from rootsweep.scenes.sample import compact
+
+D50 = 1e-3
+RATIO = 2.0
+
+
+@pytest.fixture(scope="module")
+def tall_sample():
+    """A 6 D50 wide, 14 D50 tall chamber, the tip 10 D50 above the bottom wall."""
+    cfg = cfgmod.validate({"sample": {
+        "D_chamber": 0.006, "H_chamber": 0.014, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": 0.05, "unbalanced_tol": 0.1,
+        "intruder": {"ratio": RATIO, "tip_height": 0.010},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
+    s, _ = compact(cfg["sample"])
+    return s
+
+
+def _copy(s):
+    from rootsweep import packing
+    return packing.from_dataset(packing.to_dataset(s, {"D50": D50}), max_overlap=0.75)
+
+
+def test_tall_chamber_keeps_its_shape_and_tip_height(tall_sample):
+    """The compacted box keeps the cloud's aspect (height / width 14 / 6 within 15 %) and the
+    tip its fraction of the height above the bottom (10 / 14 within 0.05)."""
+    w = tall_sample.walls.pos
+    width, height = w[1] - w[0], w[5] - w[4]
+    assert w[3] - w[2] == pytest.approx(width, rel=0.05)
+    assert height / width == pytest.approx(14 / 6, rel=0.15)
+    frac = (tall_sample.intr[I_ZTIP] - w[4]) / height
+    assert frac == pytest.approx(10 / 14, abs=0.05)
+
+
+def test_travel_limit_by_regime_and_room_below():
+    mt = {"per_root": 3.0, "per_d50": 20.0, "ratio_split": 1.0, "bottom_margin_root": 1.0,
+          "bottom_margin_d50": 5.0}
+    pen = {"max_travel": mt, "depth_fraction": 0.5}
+    assert travel_limit(pen, 2e-3, D50, 0.01) == pytest.approx(6e-3)      # 3 D_root
+    assert travel_limit(pen, 0.1e-3, D50, 0.03) == pytest.approx(20e-3)   # 20 D50
+    with pytest.raises(ConfigError, match="H_chamber"):
+        travel_limit(pen, 2e-3, D50, 0.007)  # 6 mm of travel + 2 mm of margin > 7 mm
+    assert travel_limit({"max_travel": None, "depth_fraction": 0.5}, 2e-3, D50, 0.01) == \
+        pytest.approx(5e-3)
+
+
+def test_stops_as_soon_as_the_test_passes(tall_sample):
+    """A lenient rule (window 0.3 D_root, trends up to 100 %): the run stops at the first
+    check whose series passes, before the travel limit, and every earlier check failed."""
+    s = _copy(tall_sample)
+    every = 5
+    rule = SteadyRule(min_travel_root=0.3, trend_tol=1.0, min_records=10)
+    d_root = RATIO * D50
+    limit = 3.0 * d_root
+    r = penetrate(s, D50, "growth", 1.0, limit, record_every=50, walls="lateral_servo",
+                  stop_rule=rule, check_every=every)
+    rec = r["records"]
+    assert r["stop_reason"] == "steady"
+    n = len(rec["depth"])
+    assert n % every == 0 and rec["depth"][-1] < limit
+    p = r["pressure"]
+    assert steady_test(rec["depth"], p, d_root, D50, rule)["steady"]
+    for k in range(every, n, every):  # every earlier check failed
+        assert not steady_test(rec["depth"][:k], p[:k], d_root, D50, rule)["steady"], k
+    # the stored time is the penetration's own clock, from zero
+    assert rec["time"][0] == pytest.approx(50 * s.dt, rel=1e-9)
+    assert np.all(np.diff(rec["time"]) > 0)
+
+
+def test_unsteady_run_goes_to_the_limit(tall_sample):
+    """A rule no series can pass (no trend at all tolerated, every slope significant): the
+    run travels to its limit, says so, and the analysis' verdict on it is 'not steady'."""
+    s = _copy(tall_sample)
+    rule = SteadyRule(min_travel_root=0.3, trend_tol=1e-12, alpha=1.0 - 1e-12, min_records=10)
+    d_root = RATIO * D50
+    limit = 0.8 * d_root
+    r = penetrate(s, D50, "growth", 1.0, limit, record_every=50, walls="fixed",
+                  stop_rule=rule, check_every=5)
+    rec = r["records"]
+    assert r["stop_reason"] == "max_travel"
+    assert rec["depth"][-1] == pytest.approx(limit, rel=0.02)
+    verdict = steady_test(rec["depth"], r["pressure"], d_root, D50, rule)
+    assert not verdict["steady"] and "trend" in verdict["reason"]
+
+
+def test_stop_section_of_the_config():
+    cfg = cfgmod.validate({"penetration": {"stop": {"check_every": 7, "trend_tol": 0.1}}})
+    rule, every = stop_rule(cfg["penetration"])
+    assert every == 7 and rule.trend_tol == 0.1 and rule.min_travel_root == 1.0
+    assert stop_rule(cfgmod.validate({"penetration": {}})["penetration"]) == (None, 0)
+    with pytest.raises(ConfigError, match="check_every"):
+        cfgmod.validate({"penetration": {"stop": {"check_every": 0}}})
+
+
+def test_deep_overlap_error_names_pressure_and_bottom_distance(tall_sample):
+    """An overlap bound far below what the run reaches: the error gives the pressure and the
+    distance from the tip to the bottom wall (in D_root and D50), not only the velocity."""
+    from rootsweep.dem.system import InstabilityError
+    s = _copy(tall_sample)
+    s.max_overlap = 0.05
+    with pytest.raises(InstabilityError) as e:
+        penetrate(s, D50, "growth", 1.0, 1.5 * RATIO * D50, record_every=50, walls="fixed")
+    msg = str(e.value)
+    assert "MPa" in msg and "D_root" in msg and "D50 above the bottom wall" in msg
+    assert "4 p / Ec" in msg and "penetration.velocity" in msg
+    assert math.isfinite(float(msg.split("penetration pressure is ")[1].split(" MPa")[0]))
