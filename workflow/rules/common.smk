@@ -48,9 +48,9 @@ def chamber_geometry(ratio, cd50):
         below = (mt["per_root"] + mt["bottom_margin_root"]) * d_root
     else:
         below = (mt["per_d50"] + mt["bottom_margin_d50"]) * D50
-    # 10 % slack: the compacted box comes out a little off its nominal size (the cloud's
+    # 25 % slack: the compacted box comes out off its nominal size (the cloud's
     # lattice and the porosity reached), and the travel limit is checked on the real gap
-    below = max(0.5 * width, 1.1 * below)
+    below = max(0.5 * width, 1.25 * below)
     return 0.5 * width + below, below
 
 
