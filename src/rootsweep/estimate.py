@@ -1,8 +1,13 @@
 """Core-hours of a workflow profile, from its sizes and a measured throughput.
 
-grains  = (D_chamber^3 - intruder volume inside) (1 - porosity) / mean grain volume
+grains  = (D_chamber^2 H_chamber - intruder volume inside) (1 - porosity) / mean grain volume,
+          H_chamber from penetration.max_travel (scenes/sample.py tall_chamber; the cube
+          without it)
 steps   = compaction steps (measured on the default profile's packings, per grain count
-          independent to first order) + penetration steps depth / (v dt)
+          independent to first order) + penetration steps travel / (v dt sqrt(s)), the
+          travel the profile's limit (max_travel: an upper bound, runs stop once steady; or
+          depth_fraction of the distance to the bottom), s the run's mass scaling
+          (sweep.inertial_target); points below sweep.seeds_below count once per seed
 dt      = dt_ref (D50 / 1 mm) (safety / 0.5)   (dt scales with sqrt(m / Kn), i.e. with D50)
 cost    = grains x steps / (rate per core), in core-hours
 
@@ -34,16 +39,25 @@ def mean_grain_volume(d50, spread=0.3):
     return 4.0 / 3.0 * math.pi * r3
 
 
-def intruder_volume(d_root, d_chamber, half_angle_deg=30.0):
+def intruder_volume(d_root, length, half_angle_deg=30.0):
+    """Volume of a cone-tipped shaft of `length` from the apex (the part inside the box)."""
     r = d_root / 2
     h = r / math.tan(math.radians(half_angle_deg))
-    shaft = max(d_chamber / 2 - h, 0.0)
+    shaft = max(length - h, 0.0)
     return math.pi * r * r * (h / 3 + shaft)
 
 
-def grains(ratio, cd50, d50, porosity, spread=0.3):
-    dc = cd50 * d50
-    v = dc ** 3 - (intruder_volume(ratio * d50, dc) if ratio else 0.0)
+def geometry(ratio, cd50, d50, max_travel=None):
+    """(width, height, tip height) [m] of a packing."""
+    from .scenes.sample import tall_chamber
+    width = cd50 * d50
+    height, tip = tall_chamber(width, ratio * d50, d50, max_travel)
+    return width, height, tip
+
+
+def grains(ratio, cd50, d50, porosity, spread=0.3, max_travel=None):
+    width, height, tip = geometry(ratio, cd50, d50, max_travel)
+    v = width ** 2 * height - (intruder_volume(ratio * d50, height - tip) if ratio else 0.0)
     return v * (1 - porosity) / mean_grain_volume(d50, spread)
 
 
@@ -58,7 +72,7 @@ def refined_grains(ratio, cd50, cfg):
     dc = smp["D_chamber"]
     if refinement_radius(smp["refinement"], ratio * smp["D50"], smp["D50"]) >= 0.5 * dc:
         return None  # the refinement radius reaches the walls: nothing to refine
-    return float(refined_counts(smp, intruder_volume(ratio * smp["D50"], dc))[2].sum())
+    return float(refined_counts(smp, intruder_volume(ratio * smp["D50"], dc / 2))[2].sum())
 
 
 def active_grains(ratio, cfg, n):
@@ -72,13 +86,40 @@ def active_grains(ratio, cfg, n):
                mean_grain_volume(d50, smp.get("psd", {}).get("spread", 0.3)))
 
 
-def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=False):
+def travel(ratio, cd50, cfg):
+    """The travel limit [m] of a run (penetration.max_travel, or depth_fraction)."""
+    d50 = cfg["sample"].get("D50", 0.001)
+    pen = cfg["penetration"]
+    mt = pen.get("max_travel")
+    if mt:
+        mt = dict({"per_root": 3.0, "per_d50": 30.0, "ratio_split": 1.0}, **mt)
+        return mt["per_root"] * ratio * d50 if ratio >= mt["ratio_split"] \
+            else mt["per_d50"] * d50
+    _, _, tip = geometry(ratio, cd50, d50)
+    return pen.get("depth_fraction", 0.5) * tip
+
+
+def mass_scale(ratio, cfg, velocity):
+    sw = cfg.get("sweep", {})
+    if not sw.get("inertial_target"):
+        return cfg["penetration"].get("density_scale", 1.0)
+    from .scenes.penetration import density_scale_for
     smp = cfg["sample"]
     d50 = smp.get("D50", 0.001)
-    n = grains(ratio, cd50, d50, smp.get("porosity", 0.39), smp.get("psd", {}).get("spread", 0.3))
-    dt = DT_REF * (d50 / 1e-3) * (safety / 0.5)
-    depth = cfg["penetration"].get("depth_fraction", 0.5) * cd50 * d50 / 2
-    steps = depth / (velocity * dt)
+    return density_scale_for(velocity, ratio * d50, d50, smp.get("density", 2650.0),
+                             smp.get("pressure", 1e5), sw["inertial_target"],
+                             sw.get("max_density_scale", 16.0))
+
+
+def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=False,
+             scale=None):
+    smp = cfg["sample"]
+    d50 = smp.get("D50", 0.001)
+    n = grains(ratio, cd50, d50, smp.get("porosity", 0.39), smp.get("psd", {}).get("spread", 0.3),
+               cfg["penetration"].get("max_travel"))
+    s = mass_scale(ratio, cfg, velocity) if scale is None else scale
+    dt = DT_REF * (d50 / 1e-3) * (safety / 0.5) * math.sqrt(s)
+    steps = travel(ratio, cd50, cfg) / (velocity * dt)
     work = n
     if levers:
         nr = refined_grains(ratio, cd50, cfg)
@@ -86,6 +127,11 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
         na = active_grains(ratio, cfg, n)
         work = na + FROZEN_COST * (n - na)
     return n, work * steps / rate / 3600.0, n * COMPACTION_STEPS / rate / 3600.0
+
+
+def seeds(ratio, cfg):
+    sw = cfg.get("sweep", {})
+    return len(sw.get("seeds", [0])) if ratio < sw.get("seeds_below", 1.0) else 1
 
 
 def estimate(cfg, rate=2.0e6, levers=False):
@@ -100,19 +146,23 @@ def estimate(cfg, rate=2.0e6, levers=False):
     rows = []
     packs = {}
     for r in cfg["sweep"]["ratios"]:
+        k = seeds(r, cfg)
         n, ch, comp = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
-        packs[(r, cd(r))] = (n, comp)
-        rows.append(("growth sweep", f"D_root/D50 = {r:g}", n, ch))
+        packs[(r, cd(r))] = (n, k * comp)
+        rows.append(("growth sweep", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
+                     n, k * ch))
     for r in cfg["sweep"]["push_ratios"]:
+        k = seeds(r, cfg)
         n, ch, _ = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
-        rows.append(("push", f"D_root/D50 = {r:g}", n, ch))
+        rows.append(("push", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
+                     n, k * ch))
     s = cfg["sensitivity"]
     for k in s["chamber_per_root"]:
         n, ch, comp = run_cost(s["ratio"], k * s["ratio"], cfg, v0, rate, levers=levers)
         packs[(s["ratio"], k * s["ratio"])] = (n, comp)
         rows.append(("sensitivity: chamber", f"D_chamber/D_root = {k:g}", n, ch))
     for v in s["velocities"]:
-        n, ch, _ = run_cost(s["ratio"], cd(s["ratio"]), cfg, v, rate, levers=levers)
+        n, ch, _ = run_cost(s["ratio"], cd(s["ratio"]), cfg, v, rate, levers=levers, scale=1.0)
         rows.append(("sensitivity: velocity", f"v = {v:g} m/s", n, ch))
     for (r, cdd), (n, comp) in sorted(packs.items()):
         rows.append(("compaction", f"D_root/D50 = {r:g}, D_chamber/D50 = {cdd:.4g}", n, comp))

@@ -3,7 +3,9 @@
 import copy
 
 from rootsweep.config import validate as validate_sections
+from rootsweep.scenes.penetration import density_scale_for
 from rootsweep.scenes.refinement import refinement_radius
+from rootsweep.scenes.sample import tall_chamber
 from rootsweep.workflow import fmt
 
 # the package's own schema checks the sample and penetration sections at once (key + range)
@@ -33,25 +35,10 @@ def packing_path(ratio, cd50):
 
 
 def chamber_geometry(ratio, cd50):
-    """(H_chamber, tip_height) [m] of a packing: the tip starts D_chamber / 2 below the top
-    (the paper's centre) with room below it for penetration.max_travel plus its bottom
-    margin (at least D_chamber / 2): a tall box when the travel needs it. With
-    max_travel null: the paper's cube, tip at the centre."""
-    ratio, width = float(ratio), float(cd50) * D50
-    mt = config["penetration"].get("max_travel")
-    if not mt:
-        return width, 0.5 * width
-    mt = dict({"per_root": 3.0, "per_d50": 30.0, "ratio_split": 1.0, "bottom_margin_root": 1.0,
-               "bottom_margin_d50": 5.0}, **mt)
-    d_root = ratio * D50
-    if ratio >= mt["ratio_split"]:
-        below = (mt["per_root"] + mt["bottom_margin_root"]) * d_root
-    else:
-        below = (mt["per_d50"] + mt["bottom_margin_d50"]) * D50
-    # 25 % slack: the compacted box comes out off its nominal size (the cloud's
-    # lattice and the porosity reached), and the travel limit is checked on the real gap
-    below = max(0.5 * width, 1.25 * below)
-    return 0.5 * width + below, below
+    """(H_chamber, tip_height) [m] of a packing (scenes/sample.py tall_chamber): room below
+    the tip for penetration.max_travel and its bottom margin; the cube without it."""
+    return tall_chamber(float(cd50) * D50, float(ratio) * D50, D50,
+                        config["penetration"].get("max_travel"))
 
 
 def intruder_sample(ratio, cd50, **extra):
@@ -73,18 +60,15 @@ def seeds_at(ratio):
 
 def density_scale_at(ratio, velocity=None):
     """Mass scaling of a run: penetration.density_scale, or with sweep.inertial_target set
-    the largest power of 2 (at most sweep.max_density_scale) whose scaled inertial number
-    I = (v / D_root) D50 sqrt(s rho / p) stays at or below the target."""
+    the largest power of 2 (at most sweep.max_density_scale) keeping the scaled inertial
+    number at or below the target (scenes/penetration.py density_scale_for)."""
     target = config["sweep"].get("inertial_target")
     if not target:
         return MSCALE
-    v = V0 if velocity is None else float(velocity)
-    i1 = _inertial(ratio, v, 1.0)
-    s = 1.0
-    while s * 2 <= config["sweep"].get("max_density_scale", 16.0) and \
-            _inertial(ratio, v, s * 2) <= target:
-        s *= 2
-    return s
+    smp = config["sample"]
+    return density_scale_for(V0 if velocity is None else float(velocity), float(ratio) * D50,
+                             D50, smp.get("density", 2650.0), smp.get("pressure", 1e5),
+                             target, config["sweep"].get("max_density_scale", 16.0))
 
 
 SAFETY = config["penetration"].get("safety", 0.5)

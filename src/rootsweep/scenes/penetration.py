@@ -89,6 +89,16 @@ def inertial_number(velocity, d_root, d50, density, pressure):
     return velocity / d_root * d50 * math.sqrt(density / pressure)
 
 
+def density_scale_for(velocity, d_root, d50, density, pressure, target, max_scale=16.0):
+    """The largest power of 2, at most max_scale, whose mass-scaled run keeps the inertial
+    number at or below `target` (1 when even the unscaled run exceeds it)."""
+    s = 1.0
+    while s * 2.0 <= max_scale and \
+            inertial_number(velocity, d_root, d50, density * s * 2.0, pressure) <= target:
+        s *= 2.0
+    return s
+
+
 def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
               chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,

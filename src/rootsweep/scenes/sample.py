@@ -53,6 +53,28 @@ def tip_height(smp):
     return z
 
 
+#: the compacted box comes out up to ~10 % shorter below the tip than its nominal size (the
+#: cloud's lattice and the porosity reached): the room below the tip is built with slack
+BELOW_SLACK = 1.25
+
+
+def tall_chamber(width, d_root, d50, max_travel):
+    """(H_chamber, tip_height) [m] of a chamber `width` wide for a penetration section's
+    max_travel (a mapping, or None): the tip D_chamber / 2 below the top (the paper's centre
+    as seen from the top), and below it BELOW_SLACK x (travel + bottom margin), at least
+    D_chamber / 2. With max_travel None: the paper's cube, tip at the centre."""
+    if not max_travel:
+        return width, 0.5 * width
+    mt = dict({"per_root": 3.0, "per_d50": 30.0, "ratio_split": 1.0,
+               "bottom_margin_root": 1.0, "bottom_margin_d50": 5.0}, **max_travel)
+    if d_root >= mt["ratio_split"] * d50:
+        below = (mt["per_root"] + mt["bottom_margin_root"]) * d_root
+    else:
+        below = (mt["per_d50"] + mt["bottom_margin_d50"]) * d50
+    below = max(0.5 * width, BELOW_SLACK * below)
+    return 0.5 * width + below, below
+
+
 def intruder_volume(smp):
     """Volume of the intruder inside the chamber (tip at tip_height, shaft to the top)."""
     it = smp.get("intruder")
