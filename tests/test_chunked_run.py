@@ -120,3 +120,29 @@ def test_deep_overlap_error_names_pressure_and_bottom_distance(tall_sample):
     assert "MPa" in msg and "D_root" in msg and "D50 above the bottom wall" in msg
     assert "4 p / Ec" in msg and "penetration.velocity" in msg
     assert math.isfinite(float(msg.split("penetration pressure is ")[1].split(" MPa")[0]))
+
+
+def test_tall_chamber_geometry():
+    """The tip D_chamber / 2 below the top; below it 1.25 x (travel + margin), at least
+    D_chamber / 2; the cube without max_travel."""
+    from rootsweep.scenes.sample import BELOW_SLACK, tall_chamber
+    mt = {"per_root": 2.0, "per_d50": 15.0, "bottom_margin_root": 0.75, "bottom_margin_d50": 3}
+    h, tip = tall_chamber(0.01224, 6.8e-3, D50, mt)
+    assert tip == pytest.approx(BELOW_SLACK * 2.75 * 6.8e-3)
+    assert h - tip == pytest.approx(0.5 * 0.01224)
+    h, tip = tall_chamber(0.01, 0.1e-3, D50, mt)
+    assert tip == pytest.approx(BELOW_SLACK * 18 * D50)
+    h, tip = tall_chamber(0.01, 1.0e-3, D50, mt)  # short travel: the paper's centre
+    assert (h, tip) == pytest.approx((0.01, 0.005))
+    assert tall_chamber(0.01, 6.8e-3, D50, None) == (0.01, 0.005)
+
+
+def test_density_scale_for_keeps_the_inertial_number_below_the_target():
+    from rootsweep.scenes.penetration import density_scale_for, inertial_number
+    for ratio, expected in ((1.5, 1.0), (6.8, 4.0), (10.0, 8.0), (15.0, 16.0)):
+        s = density_scale_for(1.0, ratio * D50, D50, 2650.0, 1e5, 0.05, 16.0)
+        assert s == expected
+        if s > 1.0:  # (an unscaled run above the target stays unscaled)
+            assert inertial_number(1.0, ratio * D50, D50, 2650.0 * s, 1e5) <= 0.05
+        if s < 16.0:
+            assert inertial_number(1.0, ratio * D50, D50, 2650.0 * 2 * s, 1e5) > 0.05
