@@ -33,9 +33,9 @@ sweep:
   push_ratios: [0.1, 6.8]
   # below D_root/D50 = 1 a point is the mean over three packings
   seeds: [0, 1, 2]
-  # mass scaling where the inertial number allows it: I <= 0.05 (x4 at 6.8, x8 at 10)
-  inertial_target: 0.05
-  max_density_scale: 16
+  # no mass scaling: with side walls at 100 kPa, x4 at D_root/D50 = 6.8 (I = 0.048) gave
+  # +14 % over the unscaled run (I = 0.024), and 3 m/s (I = 0.072) +30 % (sweep.inertial_target
+  # would turn it on)
 steady:
   min_travel_root: 1.0
   min_travel_d50: 10.0

@@ -22,22 +22,41 @@ def _runs_at(run_paths, ratio, rtol=1e-6):
 
 
 def _verdicts(sweep_path):
-    """run file -> (steady, reason, window start depth, mean) from the sweep file."""
+    """(run file -> (steady, reason, window start depth, mean), the sweep Dataset) from the
+    sweep file."""
     if sweep_path is None:
-        return {}
+        return {}, None
     ds = read(sweep_path)
     if "run" not in ds.dims:
-        return {}
+        return {}, ds
     return {str(f): (bool(ok), str(why), float(d0), float(m)) for f, ok, why, d0, m in zip(
         ds["run_file"].values, ds["steady"].values, ds["steady_reason"].values,
-        ds["steady_start_depth_run"].values, ds["run_mean_pressure"].values)}
+        ds["steady_start_depth_run"].values, ds["run_mean_pressure"].values)}, ds
+
+
+def _ensemble_label(sweep, ratio, mode):
+    """'ensemble mean X +/- Y MPa (k of n steady)' from the sweep table, or ''."""
+    if sweep is None or "n_steady" not in sweep:
+        return ""
+    r = sweep["ratio"].values
+    i = int(np.argmin(np.abs(r - ratio)))
+    if abs(r[i] - ratio) > 1e-6 * ratio:
+        return ""
+    sub = sweep.isel(ratio=i).sel(mode=mode)
+    m, e = float(sub["mean_pressure"]) * 1e-6, float(sub["sem_pressure"]) * 1e-6
+    k, n = int(sub["n_steady"]), int(sub["n_runs"])
+    if not np.isfinite(m):
+        return f"; none of {n} steady"
+    return f"; ensemble {m:.3g} $\\pm$ {e:.2g} MPa ({k} of {n} steady)"
 
 
 def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
     """Pressure traces of growth and push runs at each ratio (every seed of an ensemble);
     missing runs are left out."""
-    verdicts = _verdicts(sweep_path)
-    fig, axes = new_figure(len(ratios))
+    verdicts, sweep = _verdicts(sweep_path)
+    if verdicts:  # the sweep's own runs (not the sensitivity runs at the same ratio)
+        run_paths = [p for p in run_paths if str(p) in verdicts]
+    fig, axes = new_figure(len(ratios), height=4.6)
     for ax, ratio, tag in zip(axes, ratios, "abcdefgh"):
         ax.set_title(f"({tag}) $D_{{root}}/D_{{50}}$ = {ratio:g}", loc="left")
         ax.set_xlabel("depth [mm]")
@@ -56,11 +75,14 @@ def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
                 ok, why, d0, m = verdicts[path]
                 if np.isfinite(d0) and np.isfinite(m):
                     m *= 1e-6
+                    if many:
+                        label = (f"{mode}: each packing's window mean"
+                                 + _ensemble_label(sweep, ratio, mode)) if k == 0 else None
+                    else:
+                        label = (f"{mode} steady mean {m:.3g} MPa" if ok else
+                                 f"{mode}: not steady ({why}), mean {m:.3g} MPa")
                     ax.hlines(m, d0 * 1e3, np.nanmax(d), color=COLOURS[mode],
-                              ls="--" if ok else ":", lw=1.5,
-                              label=(f"{mode} steady mean {m:.3g} MPa" if ok else
-                                     f"{mode}: not steady ({why}), mean {m:.3g} MPa")
-                              if not many or k == 0 else None)
+                              ls="--" if ok else ":", lw=1.5, label=label)
         if not runs:
             note(ax, "no runs at this ratio")
         else:
@@ -68,5 +90,5 @@ def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
             if missing:
                 ax.text(0.02, 0.02, f"no {missing[0]} run", transform=ax.transAxes,
                         fontsize=8, color="0.4")
-            ax.legend(fontsize=7)
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     return save(fig, out)
