@@ -40,6 +40,7 @@ bench:
   steps: 100
   threads: 2
 speed_vs_error:
+  in_main: true  # (the default profile leaves it to its own target)
   ratios: [0.1, 3.0]
   reference: {safety: 0.35, velocity: 0.7, density_scale: 1.0, representation: analytic}
   levers:
