@@ -146,3 +146,13 @@ def test_density_scale_for_keeps_the_inertial_number_below_the_target():
             assert inertial_number(1.0, ratio * D50, D50, 2650.0 * s, 1e5) <= 0.05
         if s < 16.0:
             assert inertial_number(1.0, ratio * D50, D50, 2650.0 * 2 * s, 1e5) > 0.05
+
+
+def test_start_gap_is_taken_before_servo_walls_move(tall_sample):
+    """With all six walls servo-controlled the bottom wall moves during the run: the stored
+    start gap is the one at the start (a live reference to the wall array would give the
+    end's)."""
+    s = _copy(tall_sample)
+    gap = float(s.intr[I_ZTIP] - s.walls.pos[4])
+    r = penetrate(s, D50, "growth", 1.0, 0.2 * RATIO * D50, record_every=50, walls="servo")
+    assert r["tip_start_gap"] == gap

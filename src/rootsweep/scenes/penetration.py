@@ -137,6 +137,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     d_root = 2.0 * s.intr[I_R]
     z0 = float(s.intr[I_ZTIP])
     wp = s.walls.pos
+    gap0 = float(z0 - wp[4])  # wp is the live wall array: servo walls move during the run
     if not (wp[0] < s.intr[1] < wp[1] and wp[2] < s.intr[2] < wp[3] and wp[4] < z0 < wp[5]):
         raise ConfigError("the intruder tip lies outside the chamber")
     if depth is None:
@@ -244,7 +245,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         records=rec, pressure=force / area, tip_pressure=tip / area,
         total_pressure=total / area, tip_contact_force=tip_forces,
         tip_contact_record=tip_time, stop_reason=stop_reason, max_travel=float(depth),
-        tip_start_gap=float(z0 - wp[4]),
+        tip_start_gap=gap0,
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
         representation=representation, dt=s.dt, density_scale=density_scale,
