@@ -24,10 +24,12 @@ penetration:
   record_every: 100
   safety: 0.5
   max_overlap: 0.75
-  # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 15 D50 (below), with
+  # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 22 D50 (below), with
   # 0.75 D_root / 3 D50 of soil left below the tip; the box is tall enough for it
-  max_travel: {per_root: 2.0, per_d50: 15.0, bottom_margin_root: 0.75, bottom_margin_d50: 3.0}
-  stop: {check_every: 10}
+  max_travel: {per_root: 2.0, per_d50: 22.0, bottom_margin_root: 0.75, bottom_margin_d50: 3.0}
+  # windows of 15 D50 below D_root/D50 = 1: from 15 D50 of travel on the packings differ
+  # by about 25 % of the mean, at 10 D50 by 60 % (benchmarks/README.md, seeds against travel)
+  stop: {check_every: 10, min_travel_d50: 15.0}
 sweep:
   ratios: [0.03, 0.1, 0.3, 0.5, 1.5, 2.6, 4.5, 6.8, 10.0]
   push_ratios: [0.1, 6.8]
@@ -38,7 +40,7 @@ sweep:
   # would turn it on)
 steady:
   min_travel_root: 1.0
-  min_travel_d50: 10.0
+  min_travel_d50: 15.0
   alpha: 0.05
   trend_tol: 0.05
 sensitivity:
