@@ -104,7 +104,13 @@ def _triaxial(args):
                                                      0, 0.01)
     if args.max_strain is not None:
         tri["max_axial_strain"] = cfgmod.check_number("--max-strain", args.max_strain, 0, 0.5)
+    if args.time_step is not None:
+        tri["time_step"] = args.time_step
+    if args.safety is not None:
+        tri["safety"] = cfgmod.check_number("--safety", args.safety, 0, 1)
     s = packing.from_dataset(src)
+    if tri["time_step"] is not None:
+        s.set_time_step(tri["time_step"], tri["safety"])
     sigma3 = float(src.attrs["pressure_target"])
     bar = _progress_bar("triaxial")
 
@@ -129,6 +135,8 @@ def _triaxial(args):
     ds.attrs.update(friction_angle_deg=r["friction_angle_deg"],
                     peak_axial_strain=r["peak_axial_strain"], strain_rate=r["strain_rate"],
                     inertial_number=r["inertial_number"], packing=str(args.packing),
+                    dt=float(s.dt), time_step=s.time_step, safety=float(s.safety),
+                    spectral_solves=int(s.spectral_state[3]),
                     paper_friction_angle_deg=38.1)
     store.write(ds, args.out)
     print(f"{args.out}: peak friction angle {r['friction_angle_deg']:.2f} deg at axial strain "
@@ -189,7 +197,7 @@ def _penetrate(args):
                   pen["walls"], float(src.attrs["pressure_target"]), progress,
                   pen["representation"], pen["chain_spacing"], pen["safety"],
                   pen["density_scale"], pen["inertial_bound"], pen["active_zone"],
-                  stop_rule=rule, check_every=check_every)
+                  stop_rule=rule, check_every=check_every, time_step=pen["time_step"])
     bar.close()
     rec = r["records"]
     nt = len(rec["time"])
@@ -227,7 +235,7 @@ def _penetrate(args):
         tip_start_gap=r["tip_start_gap"],
         particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
         dt=s.dt, walls=pen["walls"], chain_spacing=pen["chain_spacing"],
-        safety=r["safety"], density_scale=r["density_scale"],
+        safety=r["safety"], time_step=s.time_step, density_scale=r["density_scale"],
         active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
         refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)
     store.write(ds, args.out)
@@ -298,6 +306,10 @@ def build_parser():
     t.add_argument("--out", required=True)
     t.add_argument("--inertial-number", type=float, default=None)
     t.add_argument("--max-strain", type=float, default=None)
+    t.add_argument("--time-step", choices=["gershgorin", "spectral"], default=None,
+                   help="dt = --safety x this kind of critical step (default: the packing's dt)")
+    t.add_argument("--safety", type=float, default=None,
+                   help="with --time-step (default sample.triaxial.safety, 0.8)")
     t.set_defaults(func=_triaxial)
     q = sub.add_parser("penetrate", help="drive the intruder into a packing (growth or push)")
     q.add_argument("--packing", required=True, help="packing compacted around the intruder")

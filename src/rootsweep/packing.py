@@ -88,6 +88,8 @@ def to_dataset(system, attrs=None):
         "servo_gain": s.servo_gain,
         "servo_max_step": s.servo_max_step,
         "safety": s.safety,
+        "time_step": s.time_step,
+        "spectral_state": np.asarray(s.spectral_state, dtype=float),
         **{f"law_{k}": float(v) for k, v in law.items()},
     }
     a.update(attrs or {})
@@ -117,6 +119,9 @@ def from_dataset(ds, law=None, **overrides):
               servo_gain=float(ds.attrs["servo_gain"]),
               servo_max_step=float(ds.attrs["servo_max_step"]),
               safety=float(ds.attrs["safety"]),
+              time_step=str(ds.attrs.get("time_step", "gershgorin")),
+              spectral_state=(np.asarray(ds.attrs["spectral_state"], dtype=float)
+                              if "spectral_state" in ds.attrs else None),
               vel=internal("velocity"), omg=internal("angular_velocity"), ids=order,
               pos0=internal("reference_position"),
               hist_pairs=(np.asarray(ds["spring_i"].values), np.asarray(ds["spring_j"].values),

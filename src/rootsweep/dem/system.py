@@ -108,6 +108,12 @@ class Walls:
                        ("pos", "vel", "mode", "target", "force", "stiffness")))
 
 
+TIME_STEP_METHODS = ("gershgorin", "spectral")
+SPECTRAL_EVERY = 2000          # steps between spectral solves at most
+SPECTRAL_REGROW = 1.05         # re-solve when the Gershgorin lambda grew by 5 %
+SPECTRAL_MIN_COORDINATION = 4.0  # below: a loose cloud, the Gershgorin / a priori rule
+
+
 class System:
     """Spheres in a box of walls with the paper's contact law.
 
@@ -122,12 +128,16 @@ class System:
          (or, with no contacts yet, of ``coordination`` contacts per sphere)
     skin : Verlet skin [m] (default 0.1 x mean radius... see code)
     max_overlap : an overlap deeper than this fraction of the smaller radius stops the run
+    time_step : how the step follows the contact network (`set_time_step`): ``"gershgorin"``
+         keeps dt and refuses it above the Gershgorin bound; ``"spectral"`` sets
+         dt = safety x 2 / sqrt(lambda_max) of the network (Lanczos), re-solved as it changes
     """
 
     def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
                  dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.5,
                  servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
-                 hist_pairs=None, pos0=None, intruder=None, intruder_hist=None):
+                 hist_pairs=None, pos0=None, intruder=None, intruder_hist=None,
+                 time_step="gershgorin", spectral_state=None):
         self.law = law if law is not None else ContactLaw()
         pos = np.ascontiguousarray(pos, dtype=float)
         rad = np.ascontiguousarray(rad, dtype=float)
@@ -202,9 +212,19 @@ class System:
             self.set_history(*hist_pairs)
         self.safety = float(safety)
         self.coordination = float(coordination)
+        if time_step not in TIME_STEP_METHODS:
+            raise ConfigError(f"time_step = {time_step!r}: allowed {TIME_STEP_METHODS}")
+        self.time_step = time_step
+        # spectral step: (lambda_max at the last solve, Gershgorin lambda then, step of the
+        # solve, solves so far); stored with a packing so that a restart re-solves when an
+        # uninterrupted run would
+        self.spectral_state = (np.zeros(4) if spectral_state is None
+                               else np.array(spectral_state, dtype=float))
         if dt is None:
             dt = self.safety * self.stable_time_step()
         self.dt = check_range("dt", dt, 0, None, lo_open=True)
+        if time_step == "spectral" and spectral_state is None:
+            self.set_time_step("spectral", self.safety)
         self.check_time_step()
 
     # ------------------------------------------------------------------ time step
@@ -221,14 +241,62 @@ class System:
         from .diagnostics import coordination_number
         return coordination_number(self)
 
+    def set_time_step(self, method, safety):
+        """Choose how dt follows the network. ``"gershgorin"``: dt = safety x the
+        Gershgorin bound now, then kept (refused if the bound falls below it).
+        ``"spectral"``: dt = safety x 2 / sqrt(lambda_max) (`spectrum.py`), solved again
+        after SPECTRAL_EVERY steps or when the Gershgorin bound's lambda has grown by
+        SPECTRAL_REGROW since the last solve (new or deeper contacts); a network with mean
+        coordination below SPECTRAL_MIN_COORDINATION (a loose cloud) keeps the Gershgorin /
+        a priori rule.  The servo walls' largest step per time step follows dt (their
+        largest speed is kept)."""
+        if method not in TIME_STEP_METHODS:
+            raise ConfigError(f"time_step = {method!r}: allowed {TIME_STEP_METHODS}")
+        self.safety = check_range("safety", safety, 0, 1)
+        self.time_step = method
+        if method == "gershgorin":
+            self._set_dt(self.safety * self.stable_time_step())
+        else:
+            self._solve_spectral(critical_time_step(self, margin=0.0)[0])
+        return self.dt
+
+    def _set_dt(self, dt):
+        self.servo_max_step *= dt / self.dt
+        self.dt = dt
+
+    def _solve_spectral(self, dt_g):
+        from .spectrum import largest_eigenvalue
+        st = self.spectral_state
+        lam_g = 4.0 / dt_g ** 2 if math.isfinite(dt_g) else 0.0
+        st[1] = lam_g
+        st[2] = self.steps
+        st[3] += 1
+        if self.coordination_number_now() < SPECTRAL_MIN_COORDINATION or lam_g == 0.0:
+            st[0] = 0.0  # loose: the a priori rule (contacts form faster than they are seen)
+            self._set_dt(self.safety * min(self.stable_time_step(), a_priori_time_step(
+                self.rad, self.density, self.law, self.coordination, self.rolling)))
+            return
+        lam, _ = largest_eigenvalue(self)
+        st[0] = lam
+        self._set_dt(self.safety * 2.0 / math.sqrt(lam))
+
     def check_time_step(self):
         """Refuse a time step above the critical step of the current contact network.
 
         Called at construction, at the start of every run() and after every neighbour
         rebuild: an unstable rotational mode would otherwise be bounded by the plastic caps
-        of the springs and run on silently as spurious spin."""
+        of the springs and run on silently as spurious spin.  With the spectral step the
+        bound checked is the spectral one (solved again when due, see set_time_step)."""
         dt_crit, binding = critical_time_step(self, margin=0.0)
-        if self.dt > dt_crit:
+        if self.time_step == "spectral":
+            st = self.spectral_state
+            lam_g = 4.0 / dt_crit ** 2 if math.isfinite(dt_crit) else 0.0
+            if self.steps - st[2] >= SPECTRAL_EVERY or lam_g > st[1] * SPECTRAL_REGROW:
+                self._solve_spectral(dt_crit)
+            if self.spectral_state[0] > 0.0:
+                dt_crit = 2.0 / math.sqrt(self.spectral_state[0])
+                binding = "spectrum"
+        if self.dt > dt_crit * (1.0 + 1e-12):
             raise InstabilityError(
                 f"time step dt = {self.dt:.3e} s exceeds the critical step {dt_crit:.3e} s of "
                 f"the current contact network at step {self.steps} ({binding} limits it; "
@@ -347,8 +415,12 @@ class System:
         self.update_wall_reach()  # the wall modes may have changed since the last build
         done = 0
         while done < nsteps:
+            chunk = nsteps - done
+            if self.time_step == "spectral":  # stop when a spectral solve is due
+                due = int(self.spectral_state[2]) + SPECTRAL_EVERY - self.steps
+                chunk = min(chunk, max(due, 1))
             status, k = simulate.advance(
-                nsteps - done, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
+                chunk, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
                 self.pos0, self.frc, self.trq, self.row, self.pj, self.hist, self.out,
                 self.trow, self.tlist, w.pos, w.vel, w.mode, self.wall_on, w.target, w.force,
                 w.stiffness, params, self.rolling, self.info, self.intr, self.ihist, self.acc,
@@ -356,9 +428,14 @@ class System:
             done += k
             self.steps += k
             self.time += k * self.dt
+            dt = self.dt
             if status == simulate.REBUILD:
                 self.rebuild()
                 self.check_time_step()
+            elif self.time_step == "spectral" and status == simulate.DONE and done < nsteps:
+                self.check_time_step()
+            if self.dt != dt:  # a spectral solve moved the step
+                params = self.params()
             elif status == simulate.NONFINITE:
                 self._blow_up(f"non-finite position or spin of particle id "
                               f"{self.ids[int(self.info[1])]}")

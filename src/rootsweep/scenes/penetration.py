@@ -22,7 +22,7 @@ from ..dem import diagnostics as dg
 from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_R, I_VSHAFT,
                             I_VTIP, I_ZTIP, I_ZTOP, NACC, intruder_contacts)
 from ..dem.sphere_chain import to_sphere_chain
-from ..dem.system import ConfigError
+from ..dem.system import TIME_STEP_METHODS, ConfigError
 from ..dem.timestep import critical_time_step
 
 REPRESENTATIONS = ("analytic", "sphere_chain")
@@ -102,7 +102,7 @@ def density_scale_for(velocity, d_root, d50, density, pressure, target, max_scal
 def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
               chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
-              active_zone=None, stop_rule=None, check_every=10):
+              active_zone=None, stop_rule=None, check_every=10, time_step=None):
     """Drive the intruder of a System (compacted around it) down, at most by `depth`.
 
     Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
@@ -117,7 +117,8 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     need it). Returns a dict of time series and summary numbers.
 
     Scale levers (issue 6): safety sets dt = safety x the critical step of the network at the
-    start (None: keep the packing's dt); density_scale multiplies every grain's mass and
+    start (None: keep the packing's dt); time_step 'gershgorin' (the bound, dt then kept) or
+    'spectral' (2 / sqrt(lambda_max), followed through the run; None: the packing's); density_scale multiplies every grain's mass and
     inertia (dt grows as its square root) and is admitted only while the inertial number of
     the scaled run stays below inertial_bound. active_zone (dict: per_root, per_d50,
     freeze_fraction, wake_fraction, every, or None) freezes the grains far from the tip
@@ -165,17 +166,27 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         s.inv_m /= density_scale
         s.inv_i /= density_scale
         s.density *= density_scale
+    if time_step is not None and time_step not in TIME_STEP_METHODS:
+        raise ConfigError(f"penetration.time_step = {time_step!r}: allowed {TIME_STEP_METHODS}")
+    spectral = time_step == "spectral" or (time_step is None and s.time_step == "spectral")
     if safety is not None:
         if not (0.0 < safety <= 1.0):
             raise ConfigError(f"penetration.safety = {safety}: must lie in (0, 1]")
-        s.safety = float(safety)
-        s.dt = s.safety * critical_time_step(s)[0]
+        if spectral:
+            s.set_time_step("spectral", float(safety))
+        else:
+            s.time_step = "gershgorin"
+            s.safety = float(safety)
+            s.dt = s.safety * critical_time_step(s)[0]
     if representation == "sphere_chain":
         z_top = float(s.intr[I_ZTIP] + s.intr[I_ZTOP])
         chain, slots = to_sphere_chain(s.intr, chain_spacing * d_root, float(s.rad.max()),
                                        z_top)
         s.set_intruder(chain, slots)
-        s.dt = min(s.dt, s.safety * critical_time_step(s)[0])
+        if spectral:
+            s.set_time_step("spectral", s.safety)
+        else:
+            s.dt = min(s.dt, s.safety * critical_time_step(s)[0])
     if active_zone:
         az = active_zone
         if not (0.0 < az["freeze_fraction"] <= az["wake_fraction"]):

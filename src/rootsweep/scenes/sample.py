@@ -164,7 +164,7 @@ class Compaction:
         phi = smp["compaction"]["friction_start_deg"]
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
                    walls=Walls.box(0.0, sides), damping=smp["damping"], safety=smp["safety"],
-                   intruder=intr)
+                   intruder=intr, time_step=smp["time_step"])
         s.walls.servo(p)
         s.servo_max_step = min(s.servo_max_step, smp["compaction"]["max_wall_speed"] * s.dt)
         # 1. compaction at the starting friction, to the target stress

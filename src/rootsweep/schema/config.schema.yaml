@@ -28,7 +28,8 @@ properties:
       unbalanced_tol: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01}
       seed: {type: integer, minimum: 0, default: 0}
       damping: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2}
-      safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "dt = safety x the critical step (of time_step's kind)"}
+      time_step: {type: string, enum: [gershgorin, spectral], default: gershgorin, description: "gershgorin: the guaranteed row-sum bound, dt then kept; spectral: 2 / sqrt(lambda_max) of the contact network by Lanczos, followed as the network changes (a loose cloud keeps the a priori bound)"}
       contact:
         type: object
         additionalProperties: false
@@ -78,6 +79,8 @@ properties:
           inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.001, description: "sets the axial strain rate: I = rate D50 sqrt(rho / sigma3)"}
           max_axial_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.12}
           record_every: {type: integer, minimum: 1, default: 500}
+          time_step: {type: [string, "null"], enum: [gershgorin, spectral, null], default: null, description: "null: keep the packing's dt and kind; else dt = safety x this kind of critical step"}
+          safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}
   penetration:
     type: object
     additionalProperties: false
@@ -87,6 +90,7 @@ properties:
       velocity: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.0, description: "tip velocity in m/s"}
       representation: {type: string, enum: [analytic, sphere_chain], default: analytic, description: "analytic cone + cylinder, or the paper's shaft of overlapping spheres"}
       safety: {type: [number, "null"], exclusiveMinimum: 0, maximum: 1, default: 0.5, description: "dt = safety x the critical step of the network at the start of the run (null: the packing's dt)"}
+      time_step: {type: [string, "null"], enum: [gershgorin, spectral, null], default: null, description: "kind of critical step that safety multiplies (null: the packing's, sample.time_step)"}
       density_scale: {type: number, exclusiveMinimum: 0, maximum: 1000000, default: 1.0, description: "mass scaling of the grains (dt grows as its square root); admitted while the scaled inertial number stays below inertial_bound"}
       inertial_bound: {type: number, exclusiveMinimum: 0, default: 0.1, description: "quasi-static bound on the inertial number I = (v / D_root) D50 sqrt(rho / p) of a density-scaled run"}
       chain_spacing: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25, description: "sphere_chain: distance between chain-sphere centres, a fraction of D_root"}
