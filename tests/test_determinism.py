@@ -6,6 +6,7 @@ import sys
 
 import numba
 import numpy as np
+import pytest
 
 from rootsweep.dem.system import System, Walls
 
@@ -15,17 +16,19 @@ from rootsweep.dem.system import System, Walls
 z = np.load(sys.argv[1])
 rng = np.random.default_rng(0)
 s = System(z["pos"], z["rad"], walls=Walls(pos=z["walls"].copy()), vel=z["vel"],
-           hist_pairs=(z["hi"], z["hj"], z["hh"]), skin=5e-6)
+           hist_pairs=(z["hi"], z["hj"], z["hh"]), skin=5e-6, time_step=sys.argv[2])
 s.walls.servo(1e5)
-s.run(1000)
+s.run(int(sys.argv[3]))
 import numba
-print(numba.get_num_threads(), s.rebuilds, s.state_sha256())
+print(numba.get_num_threads(), s.rebuilds, s.state_sha256(), int(s.spectral_state[3]), s.dt)
 """
 
 
-def test_bit_identical_for_1_and_2_threads(dense_frictional, tmp_path):
-    """The same 1,000 steps (friction, rolling, servo walls, neighbour rebuilds) under
-    NUMBA_NUM_THREADS=1 and =2 in fresh processes give the same SHA-256 of the state."""
+@pytest.mark.parametrize("time_step,steps", [("gershgorin", 1000), ("spectral", 2500)])
+def test_bit_identical_for_1_and_2_threads(dense_frictional, tmp_path, time_step, steps):
+    """The same steps (friction, rolling, servo walls, neighbour rebuilds; with the spectral
+    step, Lanczos solves that move dt) under NUMBA_NUM_THREADS=1 and =2 in fresh processes
+    give the same SHA-256 of the state."""
     d = dense_frictional
     rng = np.random.default_rng(1)
     f = tmp_path / "state.npz"
@@ -35,12 +38,14 @@ def test_bit_identical_for_1_and_2_threads(dense_frictional, tmp_path):
     out = {}
     for t in ("1", "2"):
         env = dict(os.environ, NUMBA_NUM_THREADS=t)
-        r = subprocess.run([sys.executable, "-c", SCRIPT, str(f)], env=env, check=True,
-                           capture_output=True, text=True)
-        threads, rebuilds, sha = r.stdout.split()
+        r = subprocess.run([sys.executable, "-c", SCRIPT, str(f), time_step, str(steps)],
+                           env=env, check=True, capture_output=True, text=True)
+        threads, rebuilds, sha, solves, dt = r.stdout.split()
         assert threads == t
-        out[t] = (int(rebuilds), sha)
+        out[t] = (int(rebuilds), sha, int(solves), dt)
     assert out["1"][0] > 1  # rebuilds happened inside the compared run
+    if time_step == "spectral":
+        assert out["1"][2] >= 2  # and at least one spectral solve after the first
     assert out["1"] == out["2"]
 
 

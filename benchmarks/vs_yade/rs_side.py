@@ -5,6 +5,7 @@
     python rs_side.py throughput IN.npz OUT.json STEPS REPEAT
     python rs_side.py iso        IN.npz OUT.json STEPS EVERY STRAIN MOVE_STEPS
     python rs_side.py push       IN.npz OUT.json DEPTH EVERY VELOCITY SPACING SAFETY
+    python rs_side.py triaxial   IN.npz OUT.json TIME_STEP SAFETY MAX_STRAIN EVERY
 
 Every scene starts from the exported state only: positions, radii, walls (fixed), zero
 velocities and spins, no springs; the same file is read by yade_side.py. Threads: set
@@ -164,6 +165,26 @@ def push(npz, out, depth, every, velocity, spacing, safety):
     json.dump(r, open(out, "w"), indent=1)
 
 
+def triaxial(npz, out, time_step, safety, max_strain, every):
+    """The package's drained triaxial test (scenes/triaxial.py: lateral walls servo-held at
+    the packing's pressure, axial walls at I = 1e-3) from the exported state; dt from
+    `time_step` ('packing': the npz's dt; 'gershgorin' / 'spectral': safety x that step)."""
+    from rootsweep.scenes.triaxial import run_triaxial
+    s, z = system_from(npz)
+    if time_step != "packing":
+        s.set_time_step(time_step, safety)
+    dt0 = s.dt
+    load = loadavg()
+    res = run_triaxial(s, float(z["pressure"]), float(z["D50"]), 1e-3, max_strain, every)
+    rec = res["records"]
+    r = dict(info(), particles=s.n, steps=int(s.steps), dt_start=dt0, dt_end=s.dt,
+             time_step=time_step, safety=safety, wall_s=float(res["wall_seconds"]),
+             loadavg=load, strain_rate=res["strain_rate"],
+             spectral_solves=int(s.spectral_state[3]),
+             records={k: np.asarray(v).tolist() for k, v in rec.items()})
+    json.dump(r, open(out, "w"), indent=1)
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "export":
@@ -177,5 +198,7 @@ if __name__ == "__main__":
     elif cmd == "push":
         push(args[0], args[1], float(args[2]), int(args[3]), float(args[4]), float(args[5]),
              float(args[6]))
+    elif cmd == "triaxial":
+        triaxial(args[0], args[1], args[2], float(args[3]), float(args[4]), int(args[5]))
     else:
         raise SystemExit(__doc__)

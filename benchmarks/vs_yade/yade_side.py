@@ -3,6 +3,7 @@
 #   throughput IN OUT STEPS REPEAT
 #   iso        IN OUT STEPS EVERY STRAIN MOVE_STEPS
 #   push       IN OUT RS_PUSH.json NFACETS DEDUP(0/1)
+#   triaxial   IN OUT SAFETY MAX_STRAIN EVERY INERTIAL_NUMBER
 # The scene is built from the same npz as rs_side.py: positions, radii, six fixed walls,
 # zero velocities and spins, no springs. Parameter mapping: see README.md.
 import json
@@ -304,12 +305,51 @@ def run_push(rs_json, nf, dedup):
                 chain_spheres=len(chain), dedup=bool(dedup), records=rec)
 
 
+def run_triaxial(safety, max_strain, every, inertial):
+    """Drained triaxial test as rootsweep's scenes/triaxial.py: the x and y walls held at
+    the packing's pressure by Yade's TriaxialStressController (stressMask 3), the z walls
+    closing at the strain rate of I = inertial (rate = I / (D50 sqrt(rho / sigma3))),
+    dt = safety x Yade's P-wave step. Records every EVERY steps: axial strain, volumetric
+    strain, sigma1 (z walls), sigma3 (mean of the x and y walls)."""
+    mg, mf, wids, w = base_scene()
+    sigma3 = float(z["pressure"])
+    rate = inertial / (float(z["D50"]) * math.sqrt(RHO / sigma3))
+    triax = TriaxialStressController(
+        wall_left_id=wids[0], wall_right_id=wids[1], wall_bottom_id=wids[2],
+        wall_top_id=wids[3], wall_back_id=wids[4], wall_front_id=wids[5],
+        thickness=WALL_T, stressMask=3, internalCompaction=False,
+        goal1=-sigma3, goal2=-sigma3, goal3=-rate)
+    engines(extra=(triax,))
+    O.dt = safety * PWaveTimeStep()
+    lz0 = w[5] - w[4]
+    vol0 = float(np.prod(w[1::2] - w[0::2]))
+    rec = {k: [] for k in ("axial_strain", "volumetric_strain", "sigma1", "sigma3", "steps")}
+    load = loadavg()
+    t0 = time.perf_counter()
+    while True:
+        O.run(every, True)
+        f = wall_faces(wids, WALL_T)
+        sig = wall_stresses(wids, WALL_T)
+        rec["axial_strain"].append((lz0 - (f[5] - f[4])) / lz0)
+        rec["volumetric_strain"].append((vol0 - float(np.prod(f[1::2] - f[0::2]))) / vol0)
+        rec["sigma1"].append(0.5 * (sig[4] + sig[5]))
+        rec["sigma3"].append(float(np.mean(sig[:4])))
+        rec["steps"].append(int(O.iter))
+        if rec["axial_strain"][-1] >= max_strain:
+            break
+    return dict(info(), particles=N, steps=int(O.iter), dt=O.dt, safety=safety,
+                strain_rate=rate, wall_s=time.perf_counter() - t0, loadavg=load, records=rec)
+
+
 if mode == "throughput":
     res = run_throughput(int(sys.argv[4]), int(sys.argv[5]))
 elif mode == "iso":
     res = run_iso(int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7]))
 elif mode == "push":
     res = run_push(sys.argv[4], int(sys.argv[5]), int(sys.argv[6]))
+elif mode == "triaxial":
+    res = run_triaxial(float(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6]),
+                       float(sys.argv[7]))
 else:
     raise SystemExit("unknown mode " + mode)
 with open(out, "w") as f:

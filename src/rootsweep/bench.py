@@ -189,6 +189,13 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
         walls.append(time.perf_counter() - t0)
     wall = min(walls)
     from .dem import diagnostics as dg
+    from .dem.spectrum import spectral_time_step
+    from .dem.timestep import critical_time_step
+    sha = system.state_sha256()
+    t0 = time.perf_counter()
+    dt_spectral, _ = spectral_time_step(system)  # both read the state, change nothing
+    spectral_s = time.perf_counter() - t0
+    dt_gershgorin = critical_time_step(system)[0]
     return {
         "particles": int(system.n),
         "steps": int(steps),
@@ -200,7 +207,10 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
         "compile_s": float(compile_s),
         "threads": int(numba.get_num_threads()),
         "peak_rss_mb": float(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0),
-        "state_sha256": system.state_sha256(),
+        "state_sha256": sha,
+        "dt_gershgorin": float(dt_gershgorin),
+        "dt_spectral": float(dt_spectral),
+        "spectral_s": float(spectral_s),
         # beyond the fixed keys, printed only in the human-readable form
         "_compile": cache_state,
         "_packing_cached": bool(cached),
@@ -214,7 +224,8 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
 
 
 JSON_KEYS = ("particles", "steps", "dt", "contacts_per_particle", "wall_s",
-             "particle_steps_per_s", "compile_s", "threads", "peak_rss_mb", "state_sha256")
+             "particle_steps_per_s", "compile_s", "threads", "peak_rss_mb", "state_sha256",
+             "dt_gershgorin", "dt_spectral", "spectral_s")
 
 
 def format_json(result):
@@ -225,7 +236,9 @@ def format_text(r):
     return "\n".join([
         f"particles              {r['particles']}",
         f"steps                  {r['steps']}",
-        f"dt                     {r['dt']:.4e} s",
+        f"dt                     {r['dt']:.4e} s (critical steps of the packing: Gershgorin "
+        f"{r['dt_gershgorin']:.4e} s, spectral {r['dt_spectral']:.4e} s, ratio "
+        f"{r['dt_spectral'] / r['dt_gershgorin']:.3f}; Lanczos {r['spectral_s']:.2f} s)",
         f"contacts per particle  {r['contacts_per_particle']:.3f} (grain-grain only: "
         f"{r['_coordination_grain_grain']:.3f})",
         f"wall time              {r['wall_s']:.3f} s (fastest of "
