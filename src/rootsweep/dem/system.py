@@ -111,7 +111,8 @@ class Walls:
 TIME_STEP_METHODS = ("gershgorin", "spectral")
 SPECTRAL_EVERY = 2000          # steps between spectral solves at most
 SPECTRAL_REGROW = 1.05         # re-solve when the Gershgorin lambda grew by 5 %
-SPECTRAL_MIN_COORDINATION = 4.0  # below: a loose cloud, the Gershgorin / a priori rule
+SPECTRAL_MIN_COORDINATION = 2.0  # below: a loose cloud, the a priori rule (sheared dense
+#                                  packings dilate to about 4: they keep the spectral step)
 
 
 class System:
