@@ -60,6 +60,7 @@ speed_vs_error:
   reference: {safety: 0.25, velocity: 0.5, density_scale: 1.0, representation: analytic}
   levers:
     safety: [0.5, 0.8]
+    spectral: [0.8]
     velocity: [1.0, 2.0, 4.0]
     density_scale: [4.0, 16.0]
     representation: [sphere_chain]

@@ -80,6 +80,7 @@ properties:
         additionalProperties: false
         properties:
           safety: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1}}
+          spectral: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 1}, description: "dt = value x the spectral critical step (penetration.time_step = spectral)"}
           velocity: {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 100}}
           density_scale: {type: array, items: {type: number, exclusiveMinimum: 0}}
           representation: {type: array, items: {type: string, enum: [analytic, sphere_chain]}}

@@ -45,6 +45,7 @@ speed_vs_error:
   reference: {safety: 0.35, velocity: 0.7, density_scale: 1.0, representation: analytic}
   levers:
     safety: [0.8]
+    spectral: [0.8]
     velocity: [2.0]
     density_scale: [10.0]
     refinement: [1.0]

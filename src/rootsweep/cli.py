@@ -96,7 +96,7 @@ def _triaxial(args):
     from . import config as cfgmod
     from . import packing, store
     from .scenes.triaxial import run_triaxial
-    src = store.read(args.packing)
+    src = read_packing(args.packing)
     cfg = cfgmod.validate(json.loads(src.attrs["config"]))
     tri = cfg["sample"]["triaxial"]
     if args.inertial_number is not None:
@@ -156,7 +156,7 @@ def _penetrate(args):
     from .dem.system import ConfigError, check_range
     from .scenes.penetration import penetrate, stop_rule, travel_limit
     check_range("--ratio", args.ratio, 0, None, lo_open=True)
-    src = store.read(args.packing)
+    src = read_packing(args.packing)
     cfg = cfgmod.validate(json.loads(src.attrs["config"]))
     if args.config is not None:  # the run's own penetration section replaces the packing's
         cfg["penetration"] = cfgmod.load(args.config).get("penetration", {})
@@ -335,10 +335,52 @@ def build_parser():
     return p
 
 
+def _check_out(out):
+    """--out must name a file that can be written: refused before any compute."""
+    from pathlib import Path
+
+    from .dem.system import ConfigError
+    p = Path(out)
+    if p.is_dir():
+        raise ConfigError(f"--out {out} is a directory: give a file name (e.g. {p / 'out.h5'})")
+    parent = p.parent if str(p.parent) else Path(".")
+    if parent.exists() and not parent.is_dir():
+        raise ConfigError(f"--out {out}: {parent} is not a directory")
+
+
+PACKING_VARS = ("position", "radius", "internal_order", "wall_position", "intruder")
+
+
+def read_packing(path):
+    """A packing file (rootsweep compact) as a Dataset, or a ConfigError naming the file and
+    what is wrong with it: missing, not HDF5 / truncated, or another kind of result."""
+    from pathlib import Path
+
+    from . import store
+    from .dem.system import ConfigError
+    if not Path(path).is_file():
+        raise ConfigError(f"--packing {path}: no such file (make one with rootsweep compact)")
+    try:
+        ds = store.read(path)
+    except Exception as e:  # h5py / netCDF raise OSError, ValueError, KeyError...
+        raise ConfigError(f"--packing {path}: not a readable HDF5 result file (truncated or "
+                          f"not HDF5: {type(e).__name__})") from None
+    missing = [v for v in PACKING_VARS if v not in ds.variables]
+    if missing:
+        kind = ds.attrs.get("kind") or ("a triaxial result" if "sigma1" in ds.variables else
+                                        "a penetration run" if "tip_force" in ds.variables
+                                        else "another result")
+        raise ConfigError(f"--packing {path} is not a packing file ({kind}; it lacks "
+                          f"{', '.join(missing)}): give a file written by rootsweep compact")
+    return ds
+
+
 def main(argv=None):
     from .dem.system import ConfigError, InstabilityError
     args = build_parser().parse_args(argv)
     try:
+        if getattr(args, "out", None):
+            _check_out(args.out)
         return args.func(args)
     except ConfigError as e:
         print(f"rootsweep {args.command}: invalid input: {e}", file=sys.stderr)

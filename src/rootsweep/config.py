@@ -11,6 +11,8 @@ from importlib import resources
 from pathlib import Path
 
 import jsonschema
+import math
+
 import yaml
 
 from .dem.system import ConfigError
@@ -57,8 +59,22 @@ def _describe(err):
     return f"config key '{key}': {err.message}{allowed}"
 
 
+def _check_finite(node, key=""):
+    """Every number in a config must be finite: YAML's .nan / .inf pass a schema's bounds
+    (NaN compares false with everything) and would fail deep inside the compute."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(v, f"{key}.{k}" if key else str(k))
+    elif isinstance(node, (list, tuple)):
+        for i, v in enumerate(node):
+            _check_finite(v, f"{key}[{i}]")
+    elif isinstance(node, float) and not math.isfinite(node):
+        raise ConfigError(f"config key '{key}' = {node}: must be a finite number")
+
+
 def validate(cfg):
     """Validate a config dict in place (defaults filled); raise ConfigError naming the key."""
+    _check_finite(cfg)
     errors = sorted(_Validator(schema()).iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError("; ".join(_describe(e) for e in errors[:5]))
@@ -91,8 +107,18 @@ def _check_sample(smp):
 
 def load(path):
     """Read and validate a YAML config file."""
-    with open(path) as f:
-        cfg = yaml.safe_load(f) or {}
+    try:
+        with open(path) as f:
+            cfg = yaml.safe_load(f) or {}
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no such config file") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a directory, not a YAML config file") from None
+    except yaml.YAMLError as e:
+        where = getattr(e, "problem_mark", None)
+        at = f" at line {where.line + 1}, column {where.column + 1}" if where else ""
+        what = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise ConfigError(f"{path}: not valid YAML{at}: {what}") from None
     if not isinstance(cfg, dict):
         raise ConfigError(f"{path}: the config must be a mapping of keys to values")
     return validate(cfg)

@@ -150,6 +150,10 @@ def sve_settings():
                 cdl = cd
                 if lever == "safety":
                     kw["safety"] = v
+                elif lever == "spectral":
+                    # dt = v x the spectral critical step, followed through the run
+                    kw["safety"] = v
+                    kw["lev"] = "sp"
                 elif lever == "velocity":
                     kw["velocity"] = v
                 elif lever == "density_scale":
@@ -231,7 +235,7 @@ def all_benchmarks(wildcards):
     stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
     names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
     packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
-                    .replace("_az", "").replace("_sd", "_seed") for s in stems})
+                    .replace("_az", "").replace("_sp", "").replace("_sd", "_seed") for s in stems})
     names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
     cd = fmt(config["triaxial"]["chamber_per_d50"])
     names += [f"results/benchmarks/compact_plain_c{cd}.tsv", f"results/benchmarks/triaxial_c{cd}.tsv",

@@ -29,7 +29,8 @@ rule penetrate:
 
 rule penetrate_levers:
     """Runs with the scale levers of speed_vs_error: lev = pr (refined packing), az (active
-    zone: speed_vs_error.active_zone), praz (both) or sd<k> (the packing of seed k)."""
+    zone: speed_vs_error.active_zone), praz (both), sd<k> (the packing of seed k) or sp (the
+    spectral time step, safety s)."""
     input:
         packing=lambda w: (f"results/packings/intruder_r{w.ratio}_c{w.cd50}"
                            + (f"_{w.lev.replace('sd', 'seed')}" if w.lev.startswith("sd")
@@ -40,7 +41,7 @@ rule penetrate_levers:
         mode="growth|push",
         rep="analytic|sphere_chain",
         cd50=r"[0-9.]+",
-        lev="pr|az|praz|sd[0-9]+",
+        lev="pr|az|praz|sd[0-9]+|sp",
     log:
         "results/logs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.log",
     benchmark:
@@ -49,7 +50,8 @@ rule penetrate_levers:
         penetration=lambda w: dict(config["penetration"], safety=float(w.safety),
                                    density_scale=float(w.mscale),
                                    active_zone=(dict(SVE["active_zone"]) if "az" in w.lev
-                                                else None)),
+                                                else None),
+                                   time_step="spectral" if w.lev == "sp" else None),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

@@ -8,7 +8,7 @@ from ._common import new_figure, note, read, save
 LEVER_MARKERS = {"safety": "s", "velocity": "^", "density_scale": "D",
                  "representation": "P", "chamber_scale": "v", "default": "o",
                  "reference": "*", "refinement": "h", "active_zone": "X",
-                 "refinement+active_zone": "p"}
+                 "refinement+active_zone": "p", "spectral": "d"}
 
 
 CHAMBER_VALUED = ("chamber_scale", "refinement", "active_zone", "refinement+active_zone")
