@@ -156,3 +156,32 @@ def test_start_gap_is_taken_before_servo_walls_move(tall_sample):
     gap = float(s.intr[I_ZTIP] - s.walls.pos[4])
     r = penetrate(s, D50, "growth", 1.0, 0.2 * RATIO * D50, record_every=50, walls="servo")
     assert r["tip_start_gap"] == gap
+
+
+def test_spectral_time_step_travels_to_the_limit(tall_sample):
+    """penetration.time_step = spectral: dt starts at safety x the spectral step (above the
+    Gershgorin one) and moves during the run (this loose sample unloads to a mean
+    coordination below 2 within 2,000 steps, where the a priori bound takes over: dt halves),
+    and the travel still ends at the limit."""
+    from rootsweep.dem.spectrum import spectral_time_step
+    from rootsweep.dem.timestep import a_priori_time_step, critical_time_step
+    s = _copy(tall_sample)
+    dt_s = spectral_time_step(s)[0]
+    assert dt_s > critical_time_step(s)[0]
+    d_root = RATIO * D50
+    limit = 0.5 * d_root
+    r = penetrate(s, D50, "growth", 1.0, limit, record_every=50, walls="lateral_servo",
+                  safety=0.8, time_step="spectral")
+    assert s.time_step == "spectral" and s.spectral_state[3] >= 2
+    rec = r["records"]
+    dts = np.diff(np.concatenate([[0.0], rec["time"]])) / 50
+    assert dts[0] == pytest.approx(0.8 * dt_s, rel=1e-3)
+    assert dts[-1] != pytest.approx(dts[0], rel=1e-3)  # it moved
+    if s.spectral_state[0] > 0:
+        assert s.dt == pytest.approx(0.8 * 2 / math.sqrt(s.spectral_state[0]), rel=1e-9)
+    else:
+        assert s.dt <= 0.8 * a_priori_time_step(s.rad, s.density, s.law, s.coordination,
+                                                s.rolling) * (1 + 1e-9)
+    assert rec["depth"][-1] == pytest.approx(limit, rel=1e-3)
+    with pytest.raises(ConfigError, match="time_step"):
+        penetrate(_copy(tall_sample), D50, "growth", 1.0, limit, time_step="lanczos")

@@ -215,11 +215,16 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     done = 0
     stop_reason = "max_travel"
     s.pressure_context = dict(d_root=d_root, d50=d50, area=area, mode=mode)
+    dt_now = s.dt
     while done < nsteps_total:
         k = min(record_every, nsteps_total - done)
         s.acc[:] = 0.0
         s.run(k)
         done += k
+        if s.dt != dt_now:  # a spectral solve moved dt: the steps left for the travel left
+            dt_now = s.dt
+            left = depth - (z0 - s.intr[I_ZTIP])
+            nsteps_total = done + max(int(math.ceil(left / (velocity * s.dt) - 1e-9)), 0)
         nacc = s.acc[NACC]
         rec["time"].append(s.time - time0)
         rec["depth"].append(z0 - s.intr[I_ZTIP])
