@@ -24,9 +24,10 @@ penetration:
   record_every: 100
   safety: 0.5
   max_overlap: 0.75
-  # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 22 D50 (below), with
+  # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 30 D50 (below: room for a
+  # 15 D50 window after a transient of up to 15 D50), with
   # 0.75 D_root / 3 D50 of soil left below the tip; the box is tall enough for it
-  max_travel: {per_root: 2.0, per_d50: 22.0, bottom_margin_root: 0.75, bottom_margin_d50: 3.0}
+  max_travel: {per_root: 2.0, per_d50: 30.0, bottom_margin_root: 0.75, bottom_margin_d50: 3.0}
   # windows of 15 D50 below D_root/D50 = 1: from 15 D50 of travel on the packings differ
   # by about 25 % of the mean, at 10 D50 by 60 % (benchmarks/README.md, seeds against travel)
   stop: {check_every: 10, min_travel_d50: 15.0}

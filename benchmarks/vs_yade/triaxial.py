@@ -9,9 +9,10 @@ zero velocities, no springs) and run the same protocol: x and y walls servo-held
 packing's pressure, z walls closing at the strain rate of inertial number 1e-3, records
 every 500 steps.  rootsweep runs once per time-step choice given ('packing': the packing's
 dt; 'gershgorin:S' / 'spectral:S': S x that critical step, spectral followed through the
-run), Yade at S x its P-wave step.  Friction angles from the same function
-(scenes/triaxial.friction_angle: peak of the five-record running mean of sigma1/sigma3)
-and, at large strain, the mean over the last sixth of the strain (10-12 %).  Prints a
+run), Yade at S x its P-wave step.  Friction angles from the same functions for
+both: the peak of sigma1/sigma3 with each stress a five-record running mean, the package's
+estimator (scenes/triaxial.friction_angle: peak of the running mean of the ratio), and at
+large strain the ratio of the mean stresses over the last sixth of the strain (10-12 %).  Prints a
 markdown table; writes results/triaxial.json with every record.
 """
 
@@ -30,14 +31,25 @@ sys.path.insert(0, str(HERE))
 from driver import loadavg, rs, yade  # noqa: E402
 
 
-def angles(rec, tail=1 / 6):
+def _phi(r):
+    return math.degrees(math.asin((r - 1) / (r + 1)))
+
+
+def angles(rec, tail=1 / 6, window=5):
+    """(peak phi of the package's estimator, its strain, peak phi from running means of
+    sigma1 and sigma3 taken apart, phi at large strain from the mean stresses of the last
+    `tail` of the strain). Yade's wall stresses are instantaneous and its servo lets sigma3
+    swing by +/- 20 %, so the ratio of the two noisy series peaks on noise; averaging each
+    stress before the ratio is the estimator that both codes' records support."""
     from rootsweep.scenes.triaxial import friction_angle
     s1, s3 = np.asarray(rec["sigma1"]), np.asarray(rec["sigma3"])
     peak, k = friction_angle(s1, s3)
+    box = np.ones(window) / window
+    m1, m3 = np.convolve(s1, box, "valid"), np.convolve(s3, box, "valid")
     eps = np.asarray(rec["axial_strain"])
     late = eps >= eps[-1] * (1 - tail)
-    r = float(np.mean(s1[late] / s3[late]))
-    return peak, float(eps[k]), math.degrees(math.asin((r - 1) / (r + 1)))
+    return (peak, float(eps[k]), _phi(float(np.max(m1 / m3))),
+            _phi(float(np.mean(s1[late]) / np.mean(s3[late]))), float(np.std(s3) / np.mean(s3)))
 
 
 def main():
@@ -78,17 +90,20 @@ def main():
     z = np.load(npz)
     print(f"\n{len(z['rad'])} grains, {a.threads} threads, {os.cpu_count()} cores; "
           f"triaxial to {a.max_strain:.1%} axial strain\n")
-    print("| code | time step | dt [s] | steps | wall [s] | Yade / this | peak phi [deg] "
-          "(at strain) | phi at 10-12 % [deg] |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| code | time step | dt [s] | steps | wall [s] | Yade / this | peak phi, ratio "
+          "of running means [deg] | peak phi, running mean of the ratio [deg] (at strain) | "
+          "phi at 10-12 % [deg] | sigma3 std / mean |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     t_yade = runs[0]["wall_s"]
     for r in runs:
-        peak, at, late = angles(r["records"])
-        r.update(phi_peak_deg=peak, peak_strain=at, phi_late_deg=late)
+        peak, at, peak_means, late, s3cv = angles(r["records"])
+        r.update(phi_peak_deg=peak, peak_strain=at, phi_peak_means_deg=peak_means,
+                 phi_late_deg=late, sigma3_cv=s3cv)
         dt = f"{r['dt']:.3g}" + (f" - {r['dt_end']:.3g}" if r.get("dt_end", r["dt"]) != r["dt"]
                                  else "")
         print(f"| {r['code']} | {r['step']} | {dt} | {r['steps']:,} | {r['wall_s']:.1f} | "
-              f"{t_yade / r['wall_s']:.2f} | {peak:.2f} ({at:.3f}) | {late:.2f} |")
+              f"{t_yade / r['wall_s']:.2f} | {peak_means:.2f} | {peak:.2f} ({at:.3f}) | "
+              f"{late:.2f} | {s3cv:.3f} |")
     Path(a.out).parent.mkdir(parents=True, exist_ok=True)
     json.dump(dict(packing=str(Path(a.packing).resolve()), threads=a.threads,
                    cores=os.cpu_count(), runs=runs), open(a.out, "w"), indent=1)

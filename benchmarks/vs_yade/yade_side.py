@@ -321,6 +321,11 @@ def run_triaxial(safety, max_strain, every, inertial):
         goal1=-sigma3, goal2=-sigma3, goal3=-rate)
     engines(extra=(triax,))
     O.dt = safety * PWaveTimeStep()
+    # rootsweep's servo rule (README, "walls"): each step a wall moves by 0.3 of the force
+    # error over its contact stiffness, at most 1e-3 R_min per step (Yade's defaults, gain
+    # 0.75 and 1 m/s, let sigma3 swing between 56 and 215 kPa on this packing)
+    triax.stressDamping = 0.7
+    triax.max_vel = 1e-3 * float(np.min(z["rad"])) / O.dt
     lz0 = w[5] - w[4]
     vol0 = float(np.prod(w[1::2] - w[0::2]))
     rec = {k: [] for k in ("axial_strain", "volumetric_strain", "sigma1", "sigma3", "steps")}
