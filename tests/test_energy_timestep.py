@@ -32,19 +32,25 @@ def total_energy(s):
     return e_el + e_k, e_k
 
 
+def vibrating(pos, rad, walls, fraction=0.01, seed=0, **kw):
+    """The undamped frictionless packing with random velocities carrying `fraction` of its
+    stored elastic energy (kw: more System arguments, e.g. the time step)."""
+    rng = np.random.default_rng(seed)
+    s = System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0)
+    e_el = dg.elastic_energy(s)
+    m = 1.0 / s.by_id("inv_m")
+    v = rng.normal(size=(len(rad), 3))
+    v *= math.sqrt(fraction * e_el / (0.5 * np.sum(m[:, None] * v * v)))
+    return System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0,
+                  vel=v, **kw)
+
+
 def test_energy_conserved_undamped_frictionless(dense_frictionless):
     """Jammed packing at 1 MPa, random velocities with 1 % of the stored elastic energy,
     fixed walls, no damping: the total energy changes by < 1e-4 over 10,000 steps at the
     default safety factor (0.5). A wrong sign, factor or missing pair in any force breaks
     energy conservation at the percent level; measured: 6e-6 at 0.5, 1.1e-4 at 0.7."""
-    pos, rad, walls = dense_frictionless
-    rng = np.random.default_rng(0)
-    s = System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0)
-    e_el = dg.elastic_energy(s)
-    m = 1.0 / s.by_id("inv_m")
-    v = rng.normal(size=(len(rad), 3))
-    v *= math.sqrt(0.01 * e_el / (0.5 * np.sum(m[:, None] * v * v)))
-    s = System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0, vel=v)
+    s = vibrating(*dense_frictionless)
     e0, k0 = total_energy(s)
     assert k0 > 0.005 * e0
     s.run(10_000)

@@ -192,16 +192,8 @@ def test_energy_at_the_spectral_step(dense_frictionless):
     from the linear network: it grows steeply with dt (1.9e-3 at 0.6, 5.4e-3 at 0.7; at
     0.8 the run blows up after 5,000 steps), so an undamped scene stays near 0.5 even though
     its linear network is stable up to 0.98 (test above)."""
-    from test_energy_timestep import total_energy
-    pos, rad, walls = dense_frictionless
-    rng = np.random.default_rng(0)
-    s = System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0)
-    e_el = dg.elastic_energy(s)
-    m = 1.0 / s.by_id("inv_m")
-    v = rng.normal(size=(len(rad), 3))
-    v *= math.sqrt(0.01 * e_el / (0.5 * np.sum(m[:, None] * v * v)))
-    s = System(pos, rad, law=FRICTIONLESS, walls=Walls(pos=walls.copy()), damping=0.0, vel=v,
-               time_step="spectral", safety=0.5)
+    from test_energy_timestep import total_energy, vibrating
+    s = vibrating(*dense_frictionless, time_step="spectral", safety=0.5)
     e0, _ = total_energy(s)
     s.run(10_000)
     e1, k1 = total_energy(s)

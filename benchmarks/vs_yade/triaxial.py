@@ -75,7 +75,8 @@ def main():
     y = json.load(open(out))
     runs.append(dict(code=f"Yade {y['version']}", step=f"{a.yade_safety:g} x P-wave",
                      dt=y["dt"], steps=y["steps"], wall_s=y["wall_s"], loadavg=y["loadavg"],
-                     records=y["records"]))
+                     pre_steps=y["pre_steps"], records=y["records"]))
+    print(f"Yade: {y['pre_steps']} untimed steps to bring its walls to sigma3", flush=True)
     for spec in a.rootsweep:
         kind, _, safety = spec.partition(":")
         out = work / f"rs_{kind}_{safety}.json"

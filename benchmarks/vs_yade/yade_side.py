@@ -309,8 +309,9 @@ def run_triaxial(safety, max_strain, every, inertial):
     """Drained triaxial test as rootsweep's scenes/triaxial.py: the x and y walls held at
     the packing's pressure by Yade's TriaxialStressController (stressMask 3), the z walls
     closing at the strain rate of I = inertial (rate = I / (D50 sqrt(rho / sigma3))),
-    dt = safety x Yade's P-wave step. Records every EVERY steps: axial strain, volumetric
-    strain, sigma1 (z walls), sigma3 (mean of the x and y walls)."""
+    dt = safety x Yade's P-wave step. First, untimed, all six walls servo-held until every
+    wall stress is within 1 % of sigma3 (pre_steps). Records every EVERY steps: axial strain,
+    volumetric strain, sigma1 (z walls), sigma3 (mean of the x and y walls)."""
     mg, mf, wids, w = base_scene()
     sigma3 = float(z["pressure"])
     rate = inertial / (float(z["D50"]) * math.sqrt(RHO / sigma3))
@@ -326,8 +327,22 @@ def run_triaxial(safety, max_strain, every, inertial):
     # 0.75 and 1 m/s, let sigma3 swing between 56 and 215 kPa on this packing)
     triax.stressDamping = 0.7
     triax.max_vel = 1e-3 * float(np.min(z["rad"])) / O.dt
-    lz0 = w[5] - w[4]
-    vol0 = float(np.prod(w[1::2] - w[0::2]))
+    # the exported state has no springs and Yade's box contacts are not rootsweep's walls:
+    # bring all six walls to sigma3 first (rootsweep's packing starts there), untimed
+    triax.stressMask = 7
+    triax.goal3 = -sigma3
+    pre = 0
+    while pre < 50000:
+        O.run(100, True)
+        pre += 100
+        if max(abs(x - sigma3) for x in wall_stresses(wids, WALL_T)) < 0.01 * sigma3:
+            break
+    triax.stressMask = 3
+    triax.goal3 = -rate
+    f = wall_faces(wids, WALL_T)
+    lz0 = f[5] - f[4]
+    vol0 = float(np.prod(f[1::2] - f[0::2]))
+    it0 = O.iter
     rec = {k: [] for k in ("axial_strain", "volumetric_strain", "sigma1", "sigma3", "steps")}
     load = loadavg()
     t0 = time.perf_counter()
@@ -339,10 +354,11 @@ def run_triaxial(safety, max_strain, every, inertial):
         rec["volumetric_strain"].append((vol0 - float(np.prod(f[1::2] - f[0::2]))) / vol0)
         rec["sigma1"].append(0.5 * (sig[4] + sig[5]))
         rec["sigma3"].append(float(np.mean(sig[:4])))
-        rec["steps"].append(int(O.iter))
+        rec["steps"].append(int(O.iter - it0))
         if rec["axial_strain"][-1] >= max_strain:
             break
-    return dict(info(), particles=N, steps=int(O.iter), dt=O.dt, safety=safety,
+    return dict(info(), particles=N, steps=int(O.iter - it0), pre_steps=pre, dt=O.dt,
+                safety=safety,
                 strain_rate=rate, wall_s=time.perf_counter() - t0, loadavg=load, records=rec)
 
 
