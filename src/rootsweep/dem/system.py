@@ -433,10 +433,9 @@ class System:
             if status == simulate.REBUILD:
                 self.rebuild()
                 self.check_time_step()
-            elif self.time_step == "spectral" and status == simulate.DONE and done < nsteps:
-                self.check_time_step()
-            if self.dt != dt:  # a spectral solve moved the step
-                params = self.params()
+            elif status == simulate.DONE:
+                if self.time_step == "spectral" and done < nsteps:  # a solve was due
+                    self.check_time_step()
             elif status == simulate.NONFINITE:
                 self._blow_up(f"non-finite position or spin of particle id "
                               f"{self.ids[int(self.info[1])]}")
@@ -449,6 +448,8 @@ class System:
             elif status == simulate.DEEP_OVERLAP:
                 self._blow_up(f"an overlap of {self.info[0]:.3f} x the smaller radius "
                               f"(allowed: {self.max_overlap})")
+            if self.dt != dt:  # a spectral solve moved the step: the kernel's copy too
+                params = self.params()
         return self
 
     def _blow_up(self, what):
