@@ -118,8 +118,9 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
 
     Scale levers (issue 6): safety sets dt = safety x the critical step of the network at the
     start (None: keep the packing's dt); time_step 'gershgorin' (the bound, dt then kept) or
-    'spectral' (2 / sqrt(lambda_max), followed through the run; None: the packing's); density_scale multiplies every grain's mass and
-    inertia (dt grows as its square root) and is admitted only while the inertial number of
+    'spectral' (2 / sqrt(lambda_max), followed through the run, with the packing's safety
+    when safety is None; None: the packing's kind); density_scale multiplies every grain's
+    mass and inertia (dt grows as its square root) and is admitted only while the inertial number of
     the scaled run stays below inertial_bound. active_zone (dict: per_root, per_d50,
     freeze_fraction, wake_fraction, every, or None) freezes the grains far from the tip
     (see dem/simulate.py); the fraction frozen is recorded."""
@@ -178,6 +179,8 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
             s.time_step = "gershgorin"
             s.safety = float(safety)
             s.dt = s.safety * critical_time_step(s)[0]
+    elif time_step == "spectral" and s.time_step != "spectral":
+        s.set_time_step("spectral", s.safety)  # asked for: never silently the packing's dt
     if representation == "sphere_chain":
         z_top = float(s.intr[I_ZTIP] + s.intr[I_ZTOP])
         chain, slots = to_sphere_chain(s.intr, chain_spacing * d_root, float(s.rad.max()),
