@@ -200,3 +200,19 @@ def test_energy_at_the_spectral_step(dense_frictionless):
     print("energy drift", abs(e1 - e0) / e0)
     assert abs(e1 - e0) / e0 < 1e-3
     assert k1 < 0.05 * e1
+
+
+def test_unconverged_lanczos_falls_back_to_gershgorin(dense_frictional, monkeypatch):
+    """An unconverged Ritz value lies below lambda_max: the step is then taken from the
+    guaranteed bound, never from it."""
+    from scipy.sparse.linalg import ArpackNoConvergence
+
+    from rootsweep.dem import spectrum
+
+    def fail(*a, **k):
+        raise ArpackNoConvergence("no convergence", np.array([1.0]), np.ones((1, 1)))
+    monkeypatch.setattr(spectrum, "largest_eigenvalue", fail)
+    d = dense_frictional
+    s = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), hist_pairs=d["hist"],
+               time_step="spectral", safety=0.8)
+    assert s.dt == pytest.approx(0.8 * critical_time_step(s)[0], rel=1e-12)

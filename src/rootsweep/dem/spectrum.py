@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
+from scipy.sparse.linalg import LinearOperator, eigsh
 
 from .contact_law import stiffnesses, surface_normal_stiffness
 from .intruder import I_ACTIVE, I_AX, I_AY, I_CS, I_R, I_REP, REP_CHAIN, intruder_gap
@@ -196,13 +196,10 @@ def largest_eigenvalue(system, v0=None, tol=1e-4, ncv=24, maxiter=2000):
     op = scaled_stiffness_operator(system)
     if v0 is None or len(v0) != 6 * n:
         v0 = np.cos(np.arange(6 * n) * 0.7548776662466927) + 1.5  # fixed, not random
-    try:
-        w, v = eigsh(op, k=1, which="LA", v0=v0, tol=tol, ncv=min(ncv, 6 * n - 1),
-                     maxiter=maxiter)
-    except ArpackNoConvergence as err:
-        if len(err.eigenvalues) == 0:
-            raise
-        w, v = err.eigenvalues, err.eigenvectors
+    # an unconverged Ritz value lies below lambda_max by an unknown amount: ARPACK's
+    # ArpackNoConvergence is left to the caller (System falls back to the Gershgorin bound)
+    w, v = eigsh(op, k=1, which="LA", v0=v0, tol=tol, ncv=min(ncv, 6 * n - 1),
+                 maxiter=maxiter)
     lam = float(w[0])
     return (max(lam, 0.0), v[:, 0]) if lam > 0.0 else (0.0, None)
 

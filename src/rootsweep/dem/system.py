@@ -266,6 +266,8 @@ class System:
         self.dt = dt
 
     def _solve_spectral(self, dt_g):
+        from scipy.sparse.linalg import ArpackNoConvergence
+
         from .spectrum import largest_eigenvalue
         st = self.spectral_state
         lam_g = 4.0 / dt_g ** 2 if math.isfinite(dt_g) else 0.0
@@ -277,7 +279,10 @@ class System:
             self._set_dt(self.safety * min(self.stable_time_step(), a_priori_time_step(
                 self.rad, self.density, self.law, self.coordination, self.rolling)))
             return
-        lam, _ = largest_eigenvalue(self)
+        try:
+            lam, _ = largest_eigenvalue(self)
+        except ArpackNoConvergence:
+            lam = lam_g  # no converged estimate: the guaranteed (Gershgorin) bound
         st[0] = lam
         self._set_dt(self.safety * 2.0 / math.sqrt(lam))
 
