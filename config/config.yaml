@@ -8,6 +8,11 @@ sample:
   D50: 0.001
   porosity: 0.41
   porosity_tol: 0.03
+  # dt = 0.8 x 2 / sqrt(lambda_max) of the contact network (dem/spectrum.py), re-solved as
+  # it changes; config/gershgorin_step.yaml restores the guaranteed 0.5 x Gershgorin bound
+  time_step: spectral
+  safety: 0.8
+  triaxial: {time_step: spectral, safety: 0.8}
 chamber:
   per_root: 1.8
   per_d50: 10
@@ -22,7 +27,8 @@ penetration:
   walls: lateral_servo
   velocity: 1.0
   record_every: 100
-  safety: 0.5
+  time_step: spectral
+  safety: 0.8
   max_overlap: 0.75
   # travel until steady, at most 2 D_root (D_root/D50 >= 1) or 30 D50 (below: room for a
   # 15 D50 window after a transient of up to 15 D50), with

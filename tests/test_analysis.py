@@ -13,6 +13,7 @@ from scipy import stats
 from rootsweep import store
 from rootsweep.analysis import contact_forces as cf
 from rootsweep.analysis import pile_theory, regression, summary
+from rootsweep.analysis.steady_state import SteadyRule
 from rootsweep.analysis.sweep import collect, collect_sensitivity
 from synthetic_results import D50, force_law, write_packing, write_run, write_study
 
@@ -311,3 +312,59 @@ def test_analyse_without_push_packing_or_triaxial(tmp_path):
     assert ds.attrs["slope_large"] == pytest.approx(2.0)
     assert "contact_force_pdf" not in ds
     assert store.read(tmp_path / "s.h5").attrs["slope_small"] == pytest.approx(0.15)
+
+
+def test_equal_depth_reduction_over_packings(tmp_path):
+    """The saving is taken at equal depths on each packing and averaged over packings: push
+    runs whose pressure still climbs (the shaft term grows with embedded length) count at
+    the growth window's depths (the ramp is centred on the window: its window mean is the
+    push force); an unsteady growth run and a packing without a push run are skipped."""
+    g = [write_run(tmp_path / f"g{s}.h5", "growth", 0.1, 1.0, run_seed=s) for s in (0, 1)]
+    p = [write_run(tmp_path / f"p{s}.h5", "push", 0.1, f, ramp=0.6, run_seed=s)
+         for s, f in ((0, 4.0), (1, 5.0))]
+    bad = write_run(tmp_path / "g2.h5", "growth", 0.1, 1.0, ramp=0.6, run_seed=2)
+    p2 = write_run(tmp_path / "p2.h5", "push", 0.1, 4.0, run_seed=2)
+    lone = write_run(tmp_path / "g3.h5", "growth", 0.1, 1.0, run_seed=3)
+    ds = collect(g + p + [bad, p2, lone])
+    assert not ds["steady"].values[list(ds["run_file"].values).index(str(p[0]))]
+    e = summary.equal_depth_reduction(ds, 0.1, SteadyRule())
+    assert e["pairs"] == 2
+    assert e["per_seed"] == {0: pytest.approx(0.75), 1: pytest.approx(0.8)}
+    assert e["reduction"] == pytest.approx(0.775)
+    assert e["spread"] == pytest.approx(np.std([0.75, 0.8], ddof=1))
+    assert e["sem"] >= e["spread"] / math.sqrt(2)
+    assert e["skipped"] == {2: "growth run not steady", 3: "no push run"}
+    assert e["start_D50"] > 0 and e["end_D50"] == pytest.approx(30.0)
+    # a push run that ends before the growth window spans the minimum is skipped
+    short = write_run(tmp_path / "p_short.h5", "push", 0.1, 4.0, run_seed=0, n_time=40)
+    ds = collect([g[0], short])
+    with xr.open_dataset(short, engine="h5netcdf") as s:  # same travel, fewer records:
+        assert float(s["depth"][-1]) == pytest.approx(30 * D50)  # so cut it by hand
+    ds["run_travel"].values[list(ds["run_file"].values).index(str(short))] = 5 * D50
+    e = summary.equal_depth_reduction(ds, 0.1, SteadyRule())
+    assert e["pairs"] == 0 and "shorter" in e["skipped"][0]
+    assert math.isnan(e["reduction"])
+
+
+def test_small_ratio_entry_needs_an_ensemble(tmp_path):
+    """Below D_root/D50 = 1, one steady packing out of three is not an ensemble: the entry
+    is NaN (and its run is marked outside the table); two of three make an entry with a
+    spread. A single planned packing stays an entry (a one-seed profile)."""
+    runs = [write_run(tmp_path / "a.h5", "push", 0.1, 2.0, run_seed=0)] + [
+        write_run(tmp_path / f"b{s}.h5", "push", 0.1, 3.0, ramp=0.6, run_seed=s)
+        for s in (1, 2)]
+    ds = collect(runs)
+    assert np.isnan(float(ds["mean_pressure"].sel(ratio=0.1, mode="push")))
+    assert int(ds["n_steady"].sel(ratio=0.1, mode="push")) == 1
+    assert not ds["in_table"].values.any()
+    two = runs[:1] + [write_run(tmp_path / "c.h5", "push", 0.1, 2.4, run_seed=3)] + runs[1:2]
+    ds = collect(two)
+    assert float(ds["mean_force"].sel(ratio=0.1, mode="push")) == pytest.approx(2.2)
+    assert float(ds["seed_spread_pressure"].sel(ratio=0.1, mode="push")) > 0
+    assert list(ds["in_table"].values) == [True, True, False]
+    one = collect([write_run(tmp_path / "d.h5", "growth", 0.1, 1.0)])
+    assert float(one["mean_force"].sel(ratio=0.1, mode="growth")) == pytest.approx(1.0)
+    big = collect([runs[0], write_run(tmp_path / "e.h5", "push", 2.0, 3.0, ramp=0.6,
+                                      run_seed=1),
+                   write_run(tmp_path / "f.h5", "push", 2.0, 3.0, run_seed=0)])
+    assert float(big["mean_force"].sel(ratio=2.0, mode="push")) == pytest.approx(3.0)

@@ -139,11 +139,13 @@ def test_benchmark_joined_with_its_run():
 
 def test_report_lists_ratios_the_paper_does_not_quote():
     a = {"reduction_percent_2": 30.0, "reduction_percent_2_sem": 3.0,
+         "reduction_pairs_2": 1, "reduction_start_D_root_2": 0.2, "reduction_end_D_root_2": 1.5,
          "tip_to_particle_force_1": 4.0, "tip_to_particle_force_1_within_range": 1}
     extra = [r for r in headline_rows(a) if r[3] == "no paper value at this ratio"]
     assert [r[0] for r in extra] == ["pressure reduction growth vs push, D_root/D50 = 2",
                                      "<F_tip>/<F_particles>, D_root/D50 = 1"]
-    assert extra[0][2] == "30 ± 3 %" and "within" in extra[1][2]
+    assert extra[0][2] == "30 ± 3 % (1 packing, equal depths 0.2-1.5 D_root)"
+    assert "within" in extra[1][2]
 
 
 class _Named(list):

@@ -107,13 +107,8 @@ def headline_rows(attrs):
     for ratio, ref in paper.REDUCTION_PERCENT.items():
         key = f"reduction_percent_{ratio:g}"
         v, se = a.get(key, math.nan), a.get(key + "_sem", math.nan)
-        try:
-            n = json.loads(a.get(f"reduction_steady_runs_{ratio:g}", "{}"))
-            rests = f" (steady runs: growth {n.get('growth', 0)}, push {n.get('push', 0)})"
-        except (TypeError, ValueError):
-            rests = ""
         rows.append((f"pressure reduction growth vs push, D_root/D50 = {ratio:g} (Fig. 8)",
-                     f"{ref:g} %", f"{_fmt(v)} ± {_fmt(se, 2)} %{rests}",
+                     f"{ref:g} %", f"{_fmt(v)} ± {_fmt(se, 2)} %{_reduction_basis(a, ratio)}",
                      agree_percent_points(v, se, ref)))
     for ratio, within in paper.TIP_FORCE_WITHIN_PARTICLE_RANGE.items():
         key = f"tip_to_particle_force_{ratio:g}"
@@ -137,6 +132,22 @@ def headline_rows(attrs):
     return rows
 
 
+def _reduction_basis(a, ratio):
+    """' (3 packings, equal depths 0-16 D50; push shaft +0.45 N/mm)' for a reduction row."""
+    n = int(a.get(f"reduction_pairs_{ratio:g}", 0) or 0)
+    if n == 0:
+        return " (no packing with a steady growth run and a push run)"
+    s0, s1 = a.get(f"reduction_start_D50_{ratio:g}"), a.get(f"reduction_end_D50_{ratio:g}")
+    r0, r1 = a.get(f"reduction_start_D_root_{ratio:g}"), a.get(f"reduction_end_D_root_{ratio:g}")
+    depth = f"{_fmt(s0, 2)}-{_fmt(s1, 3)} D50" if ratio < 1 else \
+        f"{_fmt(r0, 2)}-{_fmt(r1, 3)} D_root"
+    out = f" ({n} packing{'s' if n > 1 else ''}, equal depths {depth}"
+    g = a.get(f"shaft_force_gradient_{ratio:g}", math.nan)
+    if _finite(g):
+        out += f"; push shaft force grows {_fmt(g * 1e-3, 2)} N/mm"
+    return out + ")"
+
+
 def _stored_ratios(attrs, prefix):
     """Ratios r with an attribute ``<prefix>_<r>`` (not its _sem/_percentile/... companions)."""
     out = []
@@ -157,7 +168,8 @@ def _extra_ratio_rows(a):
             continue
         key = f"reduction_percent_{r:g}"
         rows.append((f"pressure reduction growth vs push, D_root/D50 = {r:g}", "—",
-                     f"{_fmt(a[key])} ± {_fmt(a.get(key + '_sem', math.nan), 2)} %",
+                     f"{_fmt(a[key])} ± {_fmt(a.get(key + '_sem', math.nan), 2)} %"
+                     f"{_reduction_basis(a, r)}",
                      "no paper value at this ratio"))
     for r in _stored_ratios(a, "tip_to_particle_force"):
         if any(abs(r - q) <= 1e-9 * q for q in paper.TIP_FORCE_WITHIN_PARTICLE_RANGE):

@@ -73,16 +73,22 @@ def density_scale_at(ratio, velocity=None):
 
 SAFETY = config["penetration"].get("safety", 0.5)
 MSCALE = config["penetration"].get("density_scale", 1.0)
+# the kind of critical step the penetration's safety multiplies (null: the packing's)
+STEP = {"gershgorin": "s", "spectral": "sp"}[
+    config["penetration"].get("time_step") or config["sample"].get("time_step", "gershgorin")]
 
 
-def run_path(mode, ratio, cd50=None, velocity=None, rep=None, safety=None, mscale=None, lev=""):
+def run_path(mode, ratio, cd50=None, velocity=None, rep=None, safety=None, mscale=None, lev="",
+             step=None):
     """results/runs/<mode>_r<ratio>_c<D_chamber/D50>[_<lev>]_v<velocity>_<representation>
-    _s<safety>_m<density scale>.h5 (defaults: the profile's penetration section; lev: pr
-    refined packing, az active zone, praz both)."""
+    _<step><safety>_m<density scale>.h5 (defaults: the profile's penetration section; lev: pr
+    refined packing, az active zone, praz both; step: s = safety x the Gershgorin bound,
+    sp = safety x the spectral critical step)."""
     cd50 = chamber_d50(ratio) if cd50 is None else cd50
     tag = f"_{lev}" if lev else ""
     return (f"results/runs/{mode}_r{fmt(ratio)}_c{fmt(cd50)}{tag}_v{fmt(V0 if velocity is None else velocity)}"
-            f"_{REP if rep is None else rep}_s{fmt(SAFETY if safety is None else safety)}"
+            f"_{REP if rep is None else rep}_{STEP if step is None else step}"
+            f"{fmt(SAFETY if safety is None else safety)}"
             f"_m{fmt(MSCALE if mscale is None else mscale)}.h5")
 
 
@@ -137,8 +143,10 @@ def sve_settings():
     ref = SVE["reference"]
     bound = config["penetration"].get("inertial_bound", 0.1)
     for ratio in SVE["ratios"]:
+        # the reference and the safety lever: safety x the Gershgorin bound (a guaranteed
+        # step), whatever the profile's own kind
         base = dict(velocity=ref["velocity"], rep=ref["representation"], safety=ref["safety"],
-                    mscale=ref["density_scale"])
+                    mscale=ref["density_scale"], step="s")
         cd = chamber_d50(ratio)
         entries.append(dict(ratio=ratio, lever="reference", value="", role="reference",
                             path=run_path("growth", ratio, cd, **base)))
@@ -153,7 +161,7 @@ def sve_settings():
                 elif lever == "spectral":
                     # dt = v x the spectral critical step, followed through the run
                     kw["safety"] = v
-                    kw["lev"] = "sp"
+                    kw["step"] = "sp"
                 elif lever == "velocity":
                     kw["velocity"] = v
                 elif lever == "density_scale":
@@ -235,7 +243,7 @@ def all_benchmarks(wildcards):
     stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
     names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
     packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
-                    .replace("_az", "").replace("_sp", "").replace("_sd", "_seed") for s in stems})
+                    .replace("_az", "").replace("_sd", "_seed") for s in stems})
     names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
     cd = fmt(config["triaxial"]["chamber_per_d50"])
     names += [f"results/benchmarks/compact_plain_c{cd}.tsv", f"results/benchmarks/triaxial_c{cd}.tsv",

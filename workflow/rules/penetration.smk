@@ -1,23 +1,28 @@
-# Penetration runs: growth and push, any ratio, chamber, velocity and representation.
+# Penetration runs: growth and push, any ratio, chamber, velocity and representation;
+# step s: dt = safety x the Gershgorin bound, sp: safety x the spectral critical step.
+
+STEP_KIND = {"s": "gershgorin", "sp": "spectral"}
 
 
 rule penetrate:
     input:
         packing="results/packings/intruder_r{ratio}_c{cd50}.h5",
     output:
-        "results/runs/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_s{safety}_m{mscale}.h5",
+        "results/runs/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_{step}{safety}_m{mscale}.h5",
     wildcard_constraints:
         mode="growth|push",
         rep="analytic|sphere_chain",
         cd50=r"[0-9.]+",
         mscale=r"[0-9.]+",
+        step="s|sp",
+        safety=r"[0-9.]+",
     log:
-        "results/logs/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_s{safety}_m{mscale}.log",
+        "results/logs/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_{step}{safety}_m{mscale}.log",
     benchmark:
-        "results/benchmarks/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_s{safety}_m{mscale}.tsv"
+        "results/benchmarks/{mode}_r{ratio}_c{cd50}_v{velocity}_{rep}_{step}{safety}_m{mscale}.tsv"
     params:
         penetration=lambda w: dict(config["penetration"], safety=float(w.safety),
-                                   density_scale=float(w.mscale)),
+                                   density_scale=float(w.mscale), time_step=STEP_KIND[w.step]),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"
@@ -29,29 +34,30 @@ rule penetrate:
 
 rule penetrate_levers:
     """Runs with the scale levers of speed_vs_error: lev = pr (refined packing), az (active
-    zone: speed_vs_error.active_zone), praz (both), sd<k> (the packing of seed k) or sp (the
-    spectral time step, safety s)."""
+    zone: speed_vs_error.active_zone), praz (both) or sd<k> (the packing of seed k)."""
     input:
         packing=lambda w: (f"results/packings/intruder_r{w.ratio}_c{w.cd50}"
                            + (f"_{w.lev.replace('sd', 'seed')}" if w.lev.startswith("sd")
                               else "_pr" if "pr" in w.lev else "") + ".h5"),
     output:
-        "results/runs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.h5",
+        "results/runs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_{step}{safety}_m{mscale}.h5",
     wildcard_constraints:
         mode="growth|push",
         rep="analytic|sphere_chain",
         cd50=r"[0-9.]+",
-        lev="pr|az|praz|sd[0-9]+|sp",
+        lev="pr|az|praz|sd[0-9]+",
+        step="s|sp",
+        safety=r"[0-9.]+",
     log:
-        "results/logs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.log",
+        "results/logs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_{step}{safety}_m{mscale}.log",
     benchmark:
-        "results/benchmarks/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_s{safety}_m{mscale}.tsv"
+        "results/benchmarks/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_{step}{safety}_m{mscale}.tsv"
     params:
         penetration=lambda w: dict(config["penetration"], safety=float(w.safety),
                                    density_scale=float(w.mscale),
                                    active_zone=(dict(SVE["active_zone"]) if "az" in w.lev
                                                 else None),
-                                   time_step="spectral" if w.lev == "sp" else None),
+                                   time_step=STEP_KIND[w.step]),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

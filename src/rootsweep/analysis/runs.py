@@ -10,7 +10,10 @@ the speed-against-error tables use:
     steady (bool), steady_reason, steady_trend, steady_p_value, window_D_root, window_D50,
     steady_start_depth, steady_mean_pressure, steady_sem_pressure, steady_mean_force,
     steady_sem_force, mean_tip_contact_force (grain-tip normal force over the window),
-    max_overlap (largest over the run), travel (final depth).
+    max_overlap (largest over the run), travel (final depth), and for push runs
+    shaft_force_gradient / _se: the slope of the shaft force against depth [N/m] (least
+    squares through batch means, ``trend_test``): the shaft term of a pushed intruder grows
+    with its embedded length, so its pressure has no plateau where that term dominates.
 
 Changing the rule changes these and nothing upstream: the workflow's ``analyse`` rule is
 the only job that reads it.
@@ -22,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
-from .steady_state import SteadyRule, steady_test
+from .steady_state import SteadyRule, blocking_sem, steady_test, trend_test
 
 MODES = ("growth", "push")
 
@@ -38,6 +41,7 @@ def run_result(path, rule=None):
         if attrs["mode"] not in MODES:
             raise ValueError(f"{path}: mode {attrs['mode']!r} is not one of {MODES}")
         depth = ds["depth"].values.astype(float)
+        shaft = ds["shaft_force"].values.astype(float) if "shaft_force" in ds else None
         pressure = ds["pressure"].values.astype(float)
         overlap = ds["max_overlap"].values.astype(float) if "max_overlap" in ds else None
         f_tip = ds["tip_contact_force"].values.astype(float) \
@@ -61,4 +65,19 @@ def run_result(path, rule=None):
         max_overlap=float(np.max(overlap)) if overlap is not None and len(overlap) else math.nan,
         travel=float(depth[-1]), travel_D_root=float(depth[-1]) / d_root,
         travel_D50=float(depth[-1]) / d50)
+    g = trend_test(depth, shaft, rule.batches) if attrs["mode"] == "push" \
+        and shaft is not None else dict(slope=math.nan, slope_se=math.nan)
+    attrs.update(shaft_force_gradient=g["slope"], shaft_force_gradient_se=g["slope_se"])
     return attrs
+
+
+def window_mean(path, start_depth, end_depth, variable="pressure"):
+    """(mean, blocking SEM, records) of one series of a run file over the records whose
+    depth lies in [start_depth, end_depth] (NaN, NaN, 0 when none do)."""
+    with xr.open_dataset(path, engine=store.ENGINE) as ds:
+        depth = ds["depth"].values.astype(float)
+        y = ds[variable].values.astype(float)
+    sel = (depth >= start_depth) & (depth <= end_depth)
+    if not sel.any():
+        return math.nan, math.nan, 0
+    return float(y[sel].mean()), blocking_sem(y[sel]), int(sel.sum())

@@ -1,8 +1,13 @@
 """Headline numbers of Section III, and ``analyse``: everything into ``analysis/sweep.h5``.
 
 - Growth vs push (Fig. 8): reduction = 1 - p_growth / p_push at D_root/D50 = 0.1 and 6.8
-  (paper: 70.4 % and 7.7 %), standard error by first-order propagation of the two
-  independent steady-mean SEMs:  se = (p_g/p_p) sqrt((se_g/p_g)^2 + (se_p/p_p)^2).
+  (paper: 70.4 % and 7.7 %), taken at equal depths (``equal_depth_reduction``): on each
+  packing, both modes' mean pressure over the growth run's steady window (cut where either
+  run ends), then the ensemble over packings. A pushed intruder's shaft force grows with its
+  embedded length (at small ratios it is most of the push force and never levels off), so
+  the saving depends on the depth it is taken at; the window's depths are stored with it.
+  Per packing, se = (p_g/p_p) sqrt((se_g/p_g)^2 + (se_p/p_p)^2) from the two blocking SEMs;
+  over packings the spread and those SEMs combine as in ``sweep.ensemble``.
 - <F_tip>/<F_particles> (Fig. 7) at 0.03 and 6.8: the run's mean grain-tip normal force over
   the mean grain-grain normal force of the compacted packing.
 - Regression of log F on log(D_root/D50) per regime (eq. 5), growth runs.
@@ -23,7 +28,8 @@ from .. import store
 from . import contact_forces as cf
 from . import paper, pile_theory, regression
 from .steady_state import SteadyRule
-from .sweep import collect, collect_sensitivity, read_run_attrs, unique_paths
+from .runs import window_mean
+from .sweep import collect, collect_sensitivity, ensemble, read_run_attrs, unique_paths
 
 
 def pressure_reduction(p_growth, sem_growth, p_push, sem_push):
@@ -33,6 +39,68 @@ def pressure_reduction(p_growth, sem_growth, p_push, sem_push):
     q = g / p
     se = np.abs(q) * np.sqrt((sg / g) ** 2 + (sp / p) ** 2)
     return 1.0 - q, se
+
+
+def _runs_at(sweep, ratio, mode, rtol):
+    """{seed: index along dim run} of the sweep's runs at (ratio, mode)."""
+    r = np.asarray(sweep["run_ratio"].values, dtype=float)
+    out = {}
+    for k in np.flatnonzero(np.abs(r - ratio) <= rtol * ratio):
+        if str(sweep["run_mode"].values[k]) == mode:
+            out[int(sweep["run_seed"].values[k])] = int(k)
+    return out
+
+
+def equal_depth_reduction(sweep, ratio, rule, rtol=1e-6):
+    """Growth-vs-push saving at equal depths at one D_root/D50, over packings (seeds).
+
+    For each packing with a steady growth run and a push run: the window is the growth
+    run's steady window [start, travel], cut at the push run's travel; it must span the
+    rule's minimum window (else the packing is skipped, with the reason). Both runs' mean
+    pressure over it (``runs.window_mean``) give 1 - p_g / p_p and its SEM; the packings
+    combine by ``sweep.ensemble``. Returns a dict: reduction, sem, spread, pairs, the mean
+    window [start_D50, end_D50] and [start_D_root, end_D_root], growth_pressure and
+    push_pressure (ensemble means over the windows), per_seed {seed: reduction} and
+    skipped {seed: reason}."""
+    nan = math.nan
+    out = dict(reduction=nan, sem=nan, spread=nan, pairs=0, start_D50=nan, end_D50=nan,
+               start_D_root=nan, end_D_root=nan, growth_pressure=nan, push_pressure=nan,
+               per_seed={}, skipped={})
+    if "run" not in sweep.dims:
+        return out
+    growth, push = _runs_at(sweep, ratio, "growth", rtol), _runs_at(sweep, ratio, "push", rtol)
+    reds, ses, pg, pp, win = [], [], [], [], []
+    for seed in sorted(set(growth) | set(push)):
+        if seed not in growth or seed not in push:
+            out["skipped"][seed] = "no " + ("growth" if seed not in growth else "push") + " run"
+            continue
+        g, p = growth[seed], push[seed]
+        if not bool(sweep["steady"].values[g]):
+            out["skipped"][seed] = "growth run not steady"
+            continue
+        d_root, d50 = float(sweep["run_D_root"].values[g]), float(sweep["run_D50"].values[g])
+        a = float(sweep["steady_start_depth_run"].values[g])
+        b = min(float(sweep["run_travel"].values[g]), float(sweep["run_travel"].values[p]))
+        if b - a < rule.min_travel(d_root, d50) * (1.0 - 1e-9):
+            out["skipped"][seed] = "common window shorter than the steady rule's minimum"
+            continue
+        mg, sg, _ = window_mean(str(sweep["run_file"].values[g]), a, b)
+        mp, sp, _ = window_mean(str(sweep["run_file"].values[p]), a, b)
+        red, se = pressure_reduction(mg, sg, mp, sp)
+        reds.append(float(red))
+        ses.append(float(se))
+        pg.append(mg)
+        pp.append(mp)
+        win.append((a / d50, b / d50, a / d_root, b / d_root))
+        out["per_seed"][seed] = float(red)
+    if reds:
+        m, se, spread = ensemble(reds, ses)
+        w = np.mean(np.array(win), axis=0)
+        out.update(reduction=m, sem=se, spread=spread, pairs=len(reds),
+                   start_D50=float(w[0]), end_D50=float(w[1]), start_D_root=float(w[2]),
+                   end_D_root=float(w[3]), growth_pressure=float(np.mean(pg)),
+                   push_pressure=float(np.mean(pp)))
+    return out
 
 
 def ratio_index(sweep, ratio, rtol=1e-6):
@@ -89,12 +157,19 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     g = ds.sel(mode="growth")
     p = ds.sel(mode="push")
 
-    red, red_se = pressure_reduction(g["mean_pressure"], g["sem_pressure"],
-                                     p["mean_pressure"], p["sem_pressure"])
-    ds["pressure_reduction"] = ("ratio", np.asarray(red), {
-        "units": "1", "long_name": "1 - p_growth / p_push (Fig. 8)"})
-    ds["pressure_reduction_sem"] = ("ratio", np.asarray(red_se), {
-        "units": "1", "long_name": "standard error of pressure_reduction"})
+    red = np.full(ds.sizes["ratio"], np.nan)
+    red_se = np.full(ds.sizes["ratio"], np.nan)
+    equal = {}
+    for r in reduction_ratios:
+        equal[r] = equal_depth_reduction(ds, r, rule)
+        i = ratio_index(ds, r)
+        if i is not None:
+            red[i], red_se[i] = equal[r]["reduction"], equal[r]["sem"]
+    ds["pressure_reduction"] = ("ratio", red, {
+        "units": "1", "long_name": "1 - p_growth / p_push at equal depths, mean over packings "
+                                   "(Fig. 8; equal_depth_reduction)"})
+    ds["pressure_reduction_sem"] = ("ratio", red_se, {
+        "units": "1", "long_name": "standard error of pressure_reduction (seeds and runs)"})
 
     attrs = {"regime_boundary": float(boundary), "regression_mode": "growth"}
     fits = regression.fit_regimes(ds["ratio"].values, g["mean_force"].values, boundary)
@@ -134,11 +209,23 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         pc, se = reduction_at(ds, r)
         attrs[attr_key("reduction_percent", r)] = pc
         attrs[attr_key("reduction_percent", r) + "_sem"] = se
-        i = ratio_index(ds, r)
-        ns = [int(ds["n_steady"].sel(mode=m).values[i]) if i is not None else 0
-              for m in ("growth", "push")]
-        attrs[attr_key("reduction_steady_runs", r)] = json.dumps(
-            {"growth": ns[0], "push": ns[1]})
+        e = equal[r]
+        attrs[attr_key("reduction_percent", r) + "_spread"] = 100.0 * e["spread"]
+        attrs[attr_key("reduction_pairs", r)] = int(e["pairs"])
+        for k in ("start_D50", "end_D50", "start_D_root", "end_D_root", "growth_pressure",
+                  "push_pressure"):
+            attrs[attr_key("reduction_" + k, r)] = e[k]
+        attrs[attr_key("reduction_per_seed", r)] = json.dumps(
+            {str(k): v for k, v in e["per_seed"].items()})
+        attrs[attr_key("reduction_skipped", r)] = json.dumps(
+            {str(k): v for k, v in e["skipped"].items()})
+        push = _runs_at(ds, r, "push", 1e-6)
+        grad = [float(ds["shaft_force_gradient"].values[k]) for k in push.values()]
+        grad_se = [float(ds["shaft_force_gradient_se"].values[k]) for k in push.values()]
+        gm, gse, _ = ensemble(grad, grad_se)
+        attrs[attr_key("shaft_force_gradient", r)] = gm
+        attrs[attr_key("shaft_force_gradient", r) + "_sem"] = gse
+        attrs[attr_key("shaft_force_gradient", r) + "_runs"] = len(grad)
     steady_flags = ds["steady"].values
     attrs.update(runs_total=int(len(steady_flags)), runs_steady=int(steady_flags.sum()),
                  unsteady_runs=json.dumps({str(f): str(why) for f, why, ok in zip(

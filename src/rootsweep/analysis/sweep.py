@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from .runs import MODES, run_result
+from .steady_state import SteadyRule
 
 #: sweep variable -> (run-file attribute, SI units, long name)
 RUN_VARIABLES = {
@@ -121,6 +122,12 @@ PER_RUN = {
     "window_D_root": ("window_D_root", "1", "length of the steady window / D_root"),
     "window_D50": ("window_D50", "1", "length of the steady window / D50"),
     "travel_D_root": ("travel_D_root", "1", "final depth / D_root"),
+    "run_travel": ("travel", "m", "final depth of the tip"),
+    "run_D_root": ("D_root", "m", "intruder diameter"),
+    "run_D50": ("D50", "m", "median grain diameter"),
+    "shaft_force_gradient": ("shaft_force_gradient", "N m-1", "push: slope of the shaft "
+                             "force against depth (NaN for growth)"),
+    "shaft_force_gradient_se": ("shaft_force_gradient_se", "N m-1", "its standard error"),
     "steady_start_depth_run": ("steady_start_depth", "m", "depth where the window starts"),
     "max_overlap": ("max_overlap", "1", "largest grain overlap / R over the run"),
     "wall_seconds_run": ("wall_seconds", "s", "wall-clock time of the run"),
@@ -128,7 +135,12 @@ PER_RUN = {
 }
 
 
-def collect(run_paths, rule=None, rtol=1e-6):
+#: below SteadyRule.ratio_split, an entry planned as an ensemble (several packings) needs
+#: at least this many steady members: an ensemble of one has no spread
+MIN_ENSEMBLE = 2
+
+
+def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     """Steady-state results of the sweep on a (ratio, mode) grid, and per run.
 
     run_paths: run files (growth and/or push); a file listed twice counts once; several
@@ -137,8 +149,12 @@ def collect(run_paths, rule=None, rtol=1e-6):
     ``RUN_VARIABLES`` on (ratio, mode) from the steady runs only (NaN where none passed),
     ``n_runs``, ``n_steady``, ``seed_spread_pressure``; dim ``run`` (coord ``run_file``,
     with ``run_ratio``, ``run_mode``, ``run_seed``) with ``steady``, ``steady_reason`` and
-    ``PER_RUN``; attribute ``run_files``: JSON {"<mode>/<ratio>": [paths]}.
+    ``PER_RUN``, and ``in_table`` (the run's mean is part of its entry); attribute
+    ``run_files``: JSON {"<mode>/<ratio>": [paths]}. Below ``rule.ratio_split`` an entry with
+    several runs (packings) needs ``min_ensemble`` steady ones (NaN otherwise: one steady run
+    out of three is one packing's answer, not the ensemble's).
     """
+    rule_split = (SteadyRule() if rule is None else rule).ratio_split
     runs = [read_run_attrs(p, rule) for p in unique_paths(run_paths)]
     ratios = group_values([r["ratio"] for r in runs], rtol)
     shape = (len(ratios), len(MODES))
@@ -156,8 +172,11 @@ def collect(run_paths, rule=None, rtol=1e-6):
         n_runs[i, j] = len(group)
         ok = [g for g in group if g["steady"]]
         n_steady[i, j] = len(ok)
-        if not ok:
+        if not ok or (ratios[i] < rule_split and len(group) > 1
+                      and len(ok) < min(min_ensemble, len(group))):
             continue
+        for g in ok:
+            g["in_table"] = True
         for name, (attr, _, _) in RUN_VARIABLES.items():
             vals = [_value(g, attr) for g in ok]
             if name in ("wall_seconds", "steps"):
@@ -188,6 +207,10 @@ def collect(run_paths, rule=None, rtol=1e-6):
                   {"units": "1", "long_name": "sample.seed of the run's packing"}))
     ds["steady"] = ("run", np.array([bool(r["steady"]) for r in runs], dtype=bool),
                     {"units": "1", "long_name": "the run passed the steady-state test"})
+    ds["in_table"] = ("run", np.array([bool(r.get("in_table", False)) for r in runs]), {
+        "units": "1", "long_name": "the run's mean is part of its (ratio, mode) entry (steady, "
+                                   "and below D_root/D50 = 1 one of at least two steady "
+                                   "packings)"})
     ds["steady_reason"] = ("run", [r["steady_reason"] or "steady" for r in runs],
                            {"units": "1",
                             "long_name": "why the test failed (short window, trend)"})

@@ -16,11 +16,14 @@ REGIMES = {"small": ("#7048e8", "-"), "large": ("#1c7ed6", "--")}
 
 
 def _unsteady(ax, ds, var, scale):
-    """Runs that failed the steady-state test, as open markers at their window mean (not in
-    the table, the fits or the headlines)."""
+    """Runs outside the table (failed the steady-state test, or the steady member of a
+    small-ratio ensemble too few of whose packings passed), as open markers at their window
+    mean (not in the fits or the headlines)."""
     if "run" not in ds.dims:
         return
-    bad = ~ds["steady"].values.astype(bool)
+    inside = ds["in_table"].values.astype(bool) if "in_table" in ds \
+        else ds["steady"].values.astype(bool)
+    bad = ~inside
     if not bad.any():
         return
     y = ds["run_" + var].values[bad] * scale
@@ -30,7 +33,8 @@ def _unsteady(ax, ds, var, scale):
         k = (modes == mode) & np.isfinite(y) & (y > 0)
         if k.any():
             ax.plot(x[k], y[k], MARKERS[mode], mfc="none", color=COLOURS[mode], ms=6,
-                    label=f"{mode}, not steady ({int(k.sum())} runs)")
+                    label=f"{mode}, not steady or too few steady packings "
+                    f"({int(k.sum())} runs)")
 
 
 def _points(ax, ds, var, scale):

@@ -1,7 +1,9 @@
 """Fig. 8: penetration pressure vs depth, growth (pink) against push (green), at
 D_root/D50 = 0.1 (a) and 6.8 (b); each run's steady window and mean (from the analysis'
 per-run table in the sweep file) are marked, and a run that failed the steady-state test
-says so in the legend (its mean is drawn dotted: not a steady value)."""
+says so in the legend (its mean is drawn dotted: not a steady value). The shaded band is
+the depth window of the equal-depth growth-vs-push saving (``summary.equal_depth_reduction``),
+quoted in the panel."""
 
 import numpy as np
 import xarray as xr
@@ -50,6 +52,25 @@ def _ensemble_label(sweep, ratio, mode):
     return f"; ensemble {m:.3g} $\\pm$ {e:.2g} MPa ({k} of {n} steady)"
 
 
+def _saving(ax, sweep, ratio, runs):
+    """Shade the equal-depth window and quote the saving stored in the sweep file."""
+    if sweep is None or not runs:
+        return
+    a = sweep.attrs
+    red = float(a.get(f"reduction_percent_{ratio:g}", np.nan))
+    if not np.isfinite(red):
+        return
+    d50 = float(next(iter(runs.values()))[0][1].attrs["D50"]) * 1e3
+    s0 = float(a[f"reduction_start_D50_{ratio:g}"]) * d50
+    s1 = float(a[f"reduction_end_D50_{ratio:g}"]) * d50
+    se = float(a.get(f"reduction_percent_{ratio:g}_sem", np.nan))
+    n = int(a.get(f"reduction_pairs_{ratio:g}", 0))
+    ax.axvspan(s0, s1, color="0.85", zorder=0, lw=0)
+    ax.text(0.02, 0.97, f"growth saves {red:.3g} $\\pm$ {se:.2g} % at equal depths\n"
+            f"(shaded; {n} packing{'s' if n > 1 else ''})", transform=ax.transAxes,
+            fontsize=7, va="top")
+
+
 def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
     """Pressure traces of growth and push runs at each ratio (every seed of an ensemble);
     missing runs are left out."""
@@ -83,6 +104,7 @@ def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
                                  f"{mode}: not steady ({why}), mean {m:.3g} MPa")
                     ax.hlines(m, d0 * 1e3, np.nanmax(d), color=COLOURS[mode],
                               ls="--" if ok else ":", lw=1.5, label=label)
+        _saving(ax, sweep, ratio, runs)
         if not runs:
             note(ax, "no runs at this ratio")
         else:
