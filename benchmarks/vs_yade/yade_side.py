@@ -323,10 +323,14 @@ def run_triaxial(safety, max_strain, every, inertial):
     engines(extra=(triax,))
     O.dt = safety * PWaveTimeStep()
     # rootsweep's servo rule (README, "walls"): each step a wall moves by 0.3 of the force
-    # error over its contact stiffness, at most 1e-3 R_min per step (Yade's defaults, gain
-    # 0.75 and 1 m/s, let sigma3 swing between 56 and 215 kPa on this packing)
-    triax.stressDamping = 0.7
-    triax.max_vel = 1e-3 * float(np.min(z["rad"])) / O.dt
+    # error over its contact stiffness, at most 1e-3 R_min per step. Yade's controller
+    # filters its step: u_n = (1 - stressDamping) e_n / K + 0.8 u_(n-1) (the per-step term
+    # capped at max_vel dt), so a steady error moves the wall by (1 - stressDamping) / 0.2
+    # of e / K per step: stressDamping = 0.94 gives rootsweep's 0.3, and max_vel / 0.3 its
+    # cap. (Yade's default 0.25 is a gain of 3.75, and 0.7 still 1.5: sigma3 swung between
+    # 56 and 215 kPa, and by 22 %, on this packing.)
+    triax.stressDamping = 0.94
+    triax.max_vel = 1e-3 * float(np.min(z["rad"])) / O.dt / 0.3
     # the exported state has no springs and Yade's box contacts are not rootsweep's walls:
     # bring all six walls to sigma3 first (rootsweep's packing starts there), untimed
     triax.stressMask = 7

@@ -76,8 +76,10 @@ def _mapped_history(old_row, old_pj, old_hist, new_index, n):
 def carry_history(old_row, old_pj, old_hist, new_index, new_row, new_pj):
     """History array for the new list; ``new_index[old] = new`` maps particle indices.
 
-    Returns (hist, carried): carried counts the active contacts found again; a contact
-    that is not in the new list has separated beyond the skin and cannot be active.
+    Returns (hist, carried, active): active counts the old pairs with a non-zero spring,
+    carried those of them found again in the new list (a pair missing from it has separated
+    beyond the skin; a touching pair with zero springs, frictionless and non-rolling, is
+    not counted either way).
     """
     n = new_row.shape[0] - 1
     mrow, m_j, m_h = _mapped_history(old_row, old_pj, old_hist, new_index, n)

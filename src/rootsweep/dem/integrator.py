@@ -1,4 +1,5 @@
-"""Leapfrog (velocity Verlet) integration with Cundall's non-viscous local damping."""
+"""Kick-drift leapfrog integration (v at half steps, x at whole steps) with Cundall's
+non-viscous local damping."""
 
 from numba import njit
 

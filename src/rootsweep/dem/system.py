@@ -127,7 +127,7 @@ class System:
     damping : Cundall local damping coefficient (0 = none)
     dt : time step [s]; default ``safety`` x the critical step of the current network
          (or, with no contacts yet, of ``coordination`` contacts per sphere)
-    skin : Verlet skin [m] (default 0.1 x mean radius... see code)
+    skin : Verlet skin [m] (default 0.2 x the mean radius)
     max_overlap : an overlap deeper than this fraction of the smaller radius stops the run
     time_step : how the step follows the contact network (`set_time_step`): ``"gershgorin"``
          keeps dt and refuses it above the Gershgorin bound; ``"spectral"`` sets

@@ -33,7 +33,7 @@ def save(fig, out):
     png.parent.mkdir(parents=True, exist_ok=True)
     for path, fmt in ((png, "png"), (pdf, "pdf")):
         tmp = path.with_name(f".{path.name}.tmp")
-        fig.savefig(tmp, format=fmt, dpi=150)
+        fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
         os.replace(tmp, path)
     return png, pdf
 

@@ -1,7 +1,7 @@
 """Speed against error: wall time vs relative error of the steady pressure, per lever."""
 
 import numpy as np
-from matplotlib.ticker import FuncFormatter, NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from ._common import new_figure, note, read, save
 
@@ -12,6 +12,52 @@ LEVER_MARKERS = {"safety": "s", "velocity": "^", "density_scale": "D",
 
 
 CHAMBER_VALUED = ("chamber_scale", "refinement", "active_zone", "refinement+active_zone")
+#: short names for the point labels (the legend gives the full lever names)
+SHORT = {"safety": "safety", "spectral": "spectral", "velocity": "v", "density_scale": "mass x",
+         "representation": "", "seed": "seed", "chamber_scale": "plain",
+         "refinement": "refined", "active_zone": "active zone",
+         "refinement+active_zone": "refined + a.z."}
+
+
+def point_label(lever, value):
+    """'safety 0.8', 'v 2', 'refined, x2 chamber', 'sphere_chain', ... for one point."""
+    v = str(value)
+    try:
+        v = f"{float(value):g}"
+    except (TypeError, ValueError):
+        pass
+    if lever in CHAMBER_VALUED:
+        return f"{SHORT[lever]}, x{v} chamber"
+    short = SHORT.get(lever, lever)
+    if short.endswith("x"):
+        return f"{short}{v}"
+    return f"{short} {v}".strip()
+
+
+#: label offsets tried in turn [points]: right of the point, above, below, further out
+OFFSETS = ((4, 3), (4, -9), (4, 11), (4, -17), (-4, 3), (-4, -9), (4, 19), (4, -25))
+
+
+def _place_labels(ax, labels, size=6):
+    """Annotate each (x, y, text) at the first offset whose box (estimated from the text
+    length) overlaps no label already placed."""
+    ax.autoscale_view()
+    fig = ax.figure
+    pt = fig.dpi / 72.0
+    boxes = []
+    for x, y, tag in sorted(labels):
+        px, py = ax.transData.transform((x, y))
+        w, h = 0.55 * size * len(tag) * pt, 1.2 * size * pt
+        for dx, dy in OFFSETS:
+            x0 = px + dx * pt if dx > 0 else px + dx * pt - w
+            y0 = py + dy * pt
+            box = (x0, y0, x0 + w, y0 + h)
+            if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3]
+                       for b in boxes):
+                break
+        boxes.append(box)
+        ax.annotate(tag, (x, y), fontsize=size, xytext=(dx, dy), textcoords="offset points",
+                    ha="left" if dx > 0 else "right")
 
 
 def fig_speed_vs_error(path, out):
@@ -24,7 +70,9 @@ def fig_speed_vs_error(path, out):
     if not ratios:
         note(axes[0], "no runs")
         return save(fig, out)
+    handles = {}
     for ax, ratio in zip(axes, ratios):
+        labels = []
         sel = ds.where(ds["ratio"] == ratio, drop=True)
         for lever in dict.fromkeys(str(v) for v in sel["lever"].values):
             s = sel.where(sel["lever"] == lever, drop=True)
@@ -39,15 +87,20 @@ def fig_speed_vs_error(path, out):
             if role == "lever":
                 for t, e, v in zip(s["wall_seconds"].values, s["relative_error"].values,
                                    s["value"].values):
-                    tag = (f"x{float(v):g} chamber" if lever in CHAMBER_VALUED else str(v))
-                    ax.annotate(tag, (t, 100 * e), fontsize=6, xytext=(3, 3),
-                                textcoords="offset points")
+                    labels.append((float(t), 100 * float(e), point_label(lever, v)))
         ax.axhline(0.0, color="0.6", lw=0.8)
         ax.set_xscale("log")
+        _place_labels(ax, labels)
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
         ax.set_xlabel("wall time [s]")
         ax.set_ylabel("error of the steady pressure [%]")
         ax.set_title(f"$D_{{root}}/D_{{50}}$ = {ratio:g}", fontsize=9)
-        ax.legend(fontsize=6, ncol=2, framealpha=0.5)
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    # one legend for all panels, below them: it covers no data
+    fig.legend(list(handles.values()), list(handles.keys()), fontsize=7,
+               ncol=min(6, len(handles)), loc="upper center", bbox_to_anchor=(0.5, 0.0),
+               frameon=False)
     return save(fig, out)
