@@ -368,3 +368,33 @@ def test_small_ratio_entry_needs_an_ensemble(tmp_path):
                                       run_seed=1),
                    write_run(tmp_path / "f.h5", "push", 2.0, 3.0, run_seed=0)])
     assert float(big["mean_force"].sel(ratio=2.0, mode="push")) == pytest.approx(3.0)
+
+
+def test_speed_vs_error_compares_runs_at_equal_depths(tmp_path):
+    """A lever run that is the reference's own series cut at 70 % of its travel (same
+    creeping pressure, stopped earlier): over its own window its mean is lower, at equal
+    depths the error is exactly 0; runs whose windows do not overlap enough keep their own
+    windows and say so."""
+    from rootsweep.analysis import speed_vs_error as sve
+    ref = write_run(tmp_path / "ref.h5", "growth", 6.8, 3.0, ramp=0.3)
+    with xr.open_dataset(ref, engine="h5netcdf") as ds:
+        cut = ds.isel(time=slice(0, int(0.7 * ds.sizes["time"]))).load()
+    lever = store.write(cut, tmp_path / "lever.h5")
+    rule = {"trend_tol": 1.0, "min_travel_root": 0.3}  # the test is about the windows
+    entries = [dict(ratio=6.8, lever="reference", value="", role="reference", path=ref),
+               dict(ratio=6.8, lever="safety", value=0.8, role="lever", path=lever)]
+    ds = sve.collect(entries, steady=rule)
+    assert bool(ds["equal_depths"].values[1])
+    assert float(ds["relative_error"].values[1]) == pytest.approx(0.0, abs=1e-12)
+    own = summary.read_run_attrs(lever, SteadyRule.from_config(rule))["steady_mean_pressure"]
+    full = summary.read_run_attrs(ref, SteadyRule.from_config(rule))["steady_mean_pressure"]
+    assert own < 0.97 * full  # what the comparison of own windows would have reported
+    short = store.write(ds_cut(ref, 0.35), tmp_path / "short.h5")
+    entries[1]["path"] = short
+    ds = sve.collect(entries, steady=rule)
+    assert not bool(ds["equal_depths"].values[1])
+
+
+def ds_cut(path, fraction):
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        return ds.isel(time=slice(0, int(fraction * ds.sizes["time"]))).load()

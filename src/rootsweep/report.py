@@ -336,7 +336,11 @@ def speed_vs_error_rows(path):
                        _fmt(float(sub["inertial_number"]), 2)
                        if "inertial_number" in sub else "n/a",
                        f"{_fmt(100 * float(sub['relative_error']), 3)} ± "
-                       f"{_fmt(100 * float(sub['relative_error_sem']), 2)} %"]
+                       f"{_fmt(100 * float(sub['relative_error_sem']), 2)} %"
+                       + ("" if "equal_depths" not in sub or bool(sub["equal_depths"])
+                          else " (own windows)")
+                       + ("" if "steady" not in sub or bool(sub["steady"])
+                          else " (not steady)")]
                     + [(f"{int(sub[c]):,}" if c == "particles" else
                         f"{100 * float(sub[c]):.0f} %") for c in cols]
                     + ([Path(str(sub["compared_with"].values)).stem]

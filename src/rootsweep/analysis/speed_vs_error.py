@@ -3,7 +3,14 @@ reference run at the finest setting; the error is that of the steady pressure.
 
 relative_error = p / p_ref - 1 (p_ref: the reference run of the ratio, or for a lever run in
 an enlarged chamber the plain run of that chamber at the reference settings, `baseline`), its standard error sqrt(sem^2 + (p sem_ref / p_ref)^2) / p_ref
-(both steady means carry their blocking standard errors; the runs are independent).
+(both means carry their blocking standard errors; the runs are independent).
+
+Both means are taken **at equal depths**: over the common part of the two runs' steady
+windows, [max of the two starts, min of the two travels] (``runs.window_mean``), when it
+spans the steady rule's minimum window; otherwise each run's own window mean, and
+``equal_depths`` says so. A slow creep of the pressure with the travel (the small BC1
+chamber's, README) then cancels instead of showing as the lever's error when two runs stop
+at different travels.
 """
 
 import math
@@ -12,7 +19,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
-from .runs import run_result
+from .runs import run_result, window_mean
 from .steady_state import SteadyRule
 
 
@@ -38,10 +45,13 @@ def collect(entries, refused=(), steady=None):
                          wall=float(a["wall_seconds"]),
                          psteps=float(a["particles"]) * float(a["steps"]),
                          rate=float(a["particle_steps_per_s"]),
-                         inertial=float(a["inertial_number"]), dt=float(a["dt"])))
+                         inertial=float(a["inertial_number"]), dt=float(a["dt"]),
+                         start=float(a["steady_start_depth"]), travel=float(a["travel"]),
+                         min_window=rule.min_travel(float(a["D_root"]), float(a["D50"])),
+                         d_root=float(a["D_root"])))
     refs = {r["ratio"]: r for r in rows if r["role"] == "reference"}
     by_path = {str(r["path"]): r for r in rows}
-    err, err_s, speedup, against = [], [], [], []
+    err, err_s, speedup, against, equal, window = [], [], [], [], [], []
     for r in rows:
         ref = refs.get(r["ratio"])
         if r.get("baseline"):
@@ -53,7 +63,17 @@ def collect(entries, refused=(), steady=None):
         if ref is None:
             raise ValueError(f"no reference run at D_root/D50 = {r['ratio']}")
         against.append(str(ref["path"]))
-        e, s = relative_error(r["p"], r["sem"], ref["p"], ref["sem"])
+        lo, hi = max(r["start"], ref["start"]), min(r["travel"], ref["travel"])
+        if hi - lo >= r["min_window"] * (1.0 - 1e-9):
+            p, sem, _ = window_mean(r["path"], lo, hi)
+            p_ref, sem_ref, _ = window_mean(ref["path"], lo, hi)
+            equal.append(True)
+            window.append((hi - lo) / r["d_root"])
+        else:
+            p, sem, p_ref, sem_ref = r["p"], r["sem"], ref["p"], ref["sem"]
+            equal.append(False)
+            window.append(math.nan)
+        e, s = relative_error(p, sem, p_ref, sem_ref)
         err.append(e)
         err_s.append(s)
         speedup.append(ref["wall"] / r["wall"])
@@ -77,7 +97,12 @@ def collect(entries, refused=(), steady=None):
         "frozen_fraction": ("setting", col("frozen"), {"units": "1", "long_name":
                             "mean fraction of grains frozen by the active zone"}),
         "relative_error": ("setting", np.array(err), {"units": "1",
-                           "long_name": "steady pressure / reference - 1"}),
+                           "long_name": "mean pressure / the reference's - 1, at equal depths "
+                                        "where the windows overlap"}),
+        "equal_depths": ("setting", np.array(equal, dtype=bool), {"units": "1", "long_name":
+                         "the error compares the two runs over the same depths"}),
+        "common_window_D_root": ("setting", np.array(window), {"units": "1", "long_name":
+                                 "length of the common window / D_root (NaN: none)"}),
         "relative_error_sem": ("setting", np.array(err_s), {"units": "1"}),
         "speedup": ("setting", np.array(speedup), {"units": "1",
                     "long_name": "reference wall time / wall time"}),
