@@ -389,7 +389,7 @@ def test_speed_vs_error_compares_runs_at_equal_depths(tmp_path):
     own = summary.read_run_attrs(lever, SteadyRule.from_config(rule))["steady_mean_pressure"]
     full = summary.read_run_attrs(ref, SteadyRule.from_config(rule))["steady_mean_pressure"]
     assert own < 0.97 * full  # what the comparison of own windows would have reported
-    short = store.write(ds_cut(ref, 0.35), tmp_path / "short.h5")
+    short = store.write(ds_cut(ref, 0.3), tmp_path / "short.h5")
     entries[1]["path"] = short
     ds = sve.collect(entries, steady=rule)
     assert not bool(ds["equal_depths"].values[1])

@@ -7,7 +7,9 @@ an enlarged chamber the plain run of that chamber at the reference settings, `ba
 
 Both means are taken **at equal depths**: over the common part of the two runs' steady
 windows, [max of the two starts, min of the two travels] (``runs.window_mean``), when it
-spans the steady rule's minimum window; otherwise each run's own window mean, and
+spans at least half the steady rule's minimum window (each run's own verdict is taken over
+its full window; the common part must only be long enough for a mean, and the two runs'
+SEMs over it carry its shortness); otherwise each run's own window mean, and
 ``equal_depths`` says so. A slow creep of the pressure with the travel (the small BC1
 chamber's, README) then cancels instead of showing as the lever's error when two runs stop
 at different travels.
@@ -64,7 +66,7 @@ def collect(entries, refused=(), steady=None):
             raise ValueError(f"no reference run at D_root/D50 = {r['ratio']}")
         against.append(str(ref["path"]))
         lo, hi = max(r["start"], ref["start"]), min(r["travel"], ref["travel"])
-        if hi - lo >= r["min_window"] * (1.0 - 1e-9):
+        if hi - lo >= 0.5 * r["min_window"] * (1.0 - 1e-9):
             p, sem, _ = window_mean(r["path"], lo, hi)
             p_ref, sem_ref, _ = window_mean(ref["path"], lo, hi)
             equal.append(True)
