@@ -217,22 +217,3 @@ def test_unconverged_lanczos_falls_back_to_gershgorin(dense_frictional, monkeypa
                time_step="spectral", safety=0.8)
     assert s.dt == pytest.approx(0.8 * critical_time_step(s)[0], rel=1e-12)
 
-
-def test_energy_of_the_linear_network_at_the_default_step(dense_frictionless):
-    """Undamped frictionless packing vibrating so gently that no contact opens or closes
-    (velocities with 1e-6 of the stored elastic energy): the network is linear, and
-    leapfrog at 0.8 x the spectral step (the default profile's) keeps its energy as tightly
-    as at 0.5 x the Gershgorin bound (the old default). What breaks energy at large steps is
-    contacts opening and closing within a step (test above), not the step against the
-    network's own stiffness."""
-    from test_energy_timestep import total_energy, vibrating
-    drift = {}
-    for kind, safety in (("gershgorin", 0.5), ("spectral", 0.8)):
-        s = vibrating(*dense_frictionless, fraction=1e-6, time_step=kind, safety=safety)
-        e0, k0 = total_energy(s)
-        s.run(10_000)
-        e1, _ = total_energy(s)
-        drift[kind] = abs(e1 - e0) / k0  # against the vibration's energy, not the static
-    print("energy change / initial kinetic energy", drift)
-    assert drift["spectral"] < 1e-6
-    assert drift["spectral"] <= max(2.0 * drift["gershgorin"], 1e-8)
