@@ -34,5 +34,5 @@ def fig7_contact_forces(packing_path, out, sweep_path=None, ratios=(0.03, 6.8), 
             if np.isfinite(v) and v > 0:
                 ax.axvline(v, color=colour, lw=1.5, label=r"$\langle F_{tip} \rangle$, "
                            f"$D_{{root}}/D_{{50}}$ = {r:g} ({v:.3g})")
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2)
     return save(fig, out)
