@@ -78,7 +78,7 @@ def fig6_force_pressure(sweep_path, out):
         if np.isfinite(fit.slope_ci):
             lo, hi = fit.band(x)
             ax_f.fill_between(x, lo, hi, color=colour, alpha=0.2, lw=0)
-    ax_f.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=1)
+    ax_f.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.27), ncol=1)
 
     drawn = _points(ax_p, ds, "mean_pressure", 1e-6)
     lines = [(paper.PILE_PRESSURE_40DEG, r"pile theory, 40$^\circ$ (paper)", "#e03131", "-"),
@@ -92,5 +92,5 @@ def fig6_force_pressure(sweep_path, out):
             ax_p.axhline(q * 1e-6, color=colour, ls=ls, lw=1.2, label=label)
     if not drawn:
         note(ax_p, "no runs")
-    ax_p.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=1)
+    ax_p.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.27), ncol=1)
     return save(fig, out)
