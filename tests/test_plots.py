@@ -3,6 +3,7 @@
 Every figure function must write a non-empty PNG and PDF, also when optional data (push
 runs, sensitivity runs, a packing) are missing."""
 
+import math
 import runpy
 from pathlib import Path
 
@@ -133,8 +134,10 @@ def test_benchmark_joined_with_its_run():
              "x/growth/r2.h5": [5.0, 1.0, 1], "x/push/r2.h5": [6.0, 1.0, 1]}
     assert run_rate("results/benchmarks/push_r6.8_c136_v1_analytic.tsv", rates) == 1e6
     assert run_rate("b/push/r2.tsv", rates) == 6.0
-    assert run_rate("results/benchmarks/compact_intruder_r6.8_c136.tsv", rates) != 1e6
-    assert run_rate("b/other/r2.tsv", rates) != run_rate("b/other/r2.tsv", rates)  # NaN
+    # a compaction has no run file, and a benchmark of no known run no rate: NaN, not a
+    # neighbour's rate
+    assert math.isnan(run_rate("results/benchmarks/compact_intruder_r6.8_c136.tsv", rates))
+    assert math.isnan(run_rate("b/other/r2.tsv", rates))
 
 
 def test_report_lists_ratios_the_paper_does_not_quote():
