@@ -18,6 +18,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .cell_list import _cell_coord as _cell
+from .cell_list import cell_order
+
 
 @njit(cache=True)
 def wrap(pos, lo, length):
@@ -59,40 +62,6 @@ def periodic_grid(length, rad, skin):
 
 
 @njit(cache=True)
-def _cell(v, lo, size, nc):
-    c = int((v - lo) / size)
-    if c < 0:
-        c = 0
-    if c >= nc:
-        c = nc - 1
-    return c
-
-
-@njit(cache=True)
-def periodic_order(pos, lo, size, ncell):
-    """Stable counting sort of wrapped particles by cell: (order, cell_start, cell)."""
-    n = pos.shape[0]
-    nx, ny, nz = ncell[0], ncell[1], ncell[2]
-    cell = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        cell[i] = ((_cell(pos[i, 2], lo[2], size[2], nz) * ny
-                    + _cell(pos[i, 1], lo[1], size[1], ny)) * nx
-                   + _cell(pos[i, 0], lo[0], size[0], nx))
-    ncells = nx * ny * nz
-    start = np.zeros(ncells + 1, dtype=np.int64)
-    for i in range(n):
-        start[cell[i] + 1] += 1
-    for c in range(ncells):
-        start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        order[fill[cell[i]]] = i
-        fill[cell[i]] += 1
-    return order, start, cell
-
-
-@njit(cache=True)
 def _scan(i, pos, rad, skin, length, lo, size, ncell, start, order, out_j, out_s, write):
     nx, ny, nz = ncell[0], ncell[1], ncell[2]
     cx = _cell(pos[i, 0], lo[0], size[0], nx)
@@ -130,7 +99,7 @@ def build_pairs_periodic(pos, rad, skin, lo, length):
     skin, and each pair's image shift: d_ij = x_j + shift L - x_i. pos must be wrapped."""
     n = pos.shape[0]
     size, ncell = periodic_grid(length, rad, skin)
-    order, start, _ = periodic_order(pos, lo, size, ncell)
+    order, start = cell_order(pos, lo, size, ncell)
     counts = np.empty(n, dtype=np.int64)
     dj = np.empty(0, dtype=np.int64)
     ds = np.empty((0, 3), dtype=np.int64)
