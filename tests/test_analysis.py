@@ -398,3 +398,19 @@ def test_speed_vs_error_compares_runs_at_equal_depths(tmp_path):
 def ds_cut(path, fraction):
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.isel(time=slice(0, int(fraction * ds.sizes["time"]))).load()
+
+
+def test_shaft_force_gradient_of_a_push_run(tmp_path):
+    """The shaft force of a push run growing as k x depth gives shaft_force_gradient = k
+    (a least-squares line through batch means of an exact line); growth runs get NaN."""
+    p = write_run(tmp_path / "p.h5", "push", 0.1, 2.0)
+    with xr.open_dataset(p, engine="h5netcdf") as ds:
+        ds = ds.load()
+    k = 550.0  # N/m
+    ds["shaft_force"] = ("time", k * ds["depth"].values + 0.3, ds["shaft_force"].attrs)
+    q = store.write(ds, tmp_path / "q.h5")
+    r = summary.read_run_attrs(q)
+    assert r["shaft_force_gradient"] == pytest.approx(k, rel=1e-9)
+    assert r["shaft_force_gradient_se"] < 1e-6 * k
+    g = summary.read_run_attrs(write_run(tmp_path / "g.h5", "growth", 0.1, 2.0))
+    assert math.isnan(g["shaft_force_gradient"])
