@@ -75,3 +75,155 @@ def test_cell_too_small_for_the_minimum_image_is_refused():
     pos, rad, lo, length = _cloud(n=50, length=(1.5e-3, 5e-3, 5e-3))
     with pytest.raises(ValueError, match="3 cut-offs"):
         build_pairs_periodic(pos, rad, 0.1e-3, lo, length)
+
+
+# ---------------------------------------------------------------- the periodic cell (issue 13)
+import math
+import os
+import subprocess
+import sys
+
+from rootsweep.dem.contact_law import stiffnesses
+from rootsweep.dem.periodic_system import PeriodicSystem
+from rootsweep.dem.system import ContactLaw, System, Walls
+
+R = 0.5e-3
+
+
+def _pair_state(offset):
+    """Two grains (radii R, 1.1 R) touching obliquely (overlap 2 % of R), sliding and
+    rolling: positions of i at `offset` and of j, velocities and spins."""
+    branch = 2.08 * R * np.array([0.8, 0.36, 0.48])
+    xi = np.array(offset, float)
+    pos = np.array([xi, xi + branch])
+    vel = np.array([[0.01, -0.02, 0.005], [-0.01, 0.03, -0.004]])
+    omg = np.array([[20.0, -5.0, 3.0], [-4.0, 10.0, 7.0]])
+    return pos, vel, omg
+
+
+def test_pair_across_the_boundary_feels_the_same_force_as_inside():
+    """A contact through a face, an edge and a corner of the cell runs as the same contact
+    between two free spheres (System, no walls): same forces, springs and motion over 80
+    steps of sliding and rolling (1.6 us, within the contact), to 1e-9. The
+    only difference is the rounding of x_j + s L - x_i, about 1e-16 of L."""
+    law = ContactLaw()
+    length = np.array([8 * R, 9 * R, 10 * R])
+    pos, vel, omg = _pair_state([0.0, 0.0, 0.0])
+    free = System(pos + 20 * R, [R, 1.1 * R], law=law, vel=vel, omg=omg, damping=0.0,
+                  dt=2e-8, skin=0.1 * R)
+    free.run(80)
+    d_ref = free.by_id("pos")[1] - free.by_id("pos")[0]
+    f_ref = free.by_id("frc")
+    assert np.linalg.norm(f_ref[0]) > 0.0 and np.any(free.hist != 0.0)
+    # grain j's image is across the x face; across an edge (x, y); across the corner
+    for xi in ([7.5 * R, 4 * R, 4 * R], [7.5 * R, 8.6 * R, 4 * R], [7.5 * R, 8.6 * R, 9.4 * R]):
+        pos, vel, omg = _pair_state(xi)
+        s = PeriodicSystem(pos, [R, 1.1 * R], length, law=law, vel=vel, omg=omg, damping=0.0,
+                           dt=2e-8, skin=0.1 * R)
+        assert np.any(s.shift != 0)
+        s.run(80)
+        p = s.by_id("pos")
+        d = p[1] - p[0]
+        d -= np.round((d - d_ref) / length) * length  # the image j is seen through
+        assert np.allclose(d, d_ref, rtol=0, atol=1e-9 * R)
+        assert np.allclose(s.by_id("vel"), free.by_id("vel"), rtol=1e-9, atol=1e-12)
+        assert np.allclose(s.by_id("omg"), free.by_id("omg"), rtol=1e-9, atol=1e-9)
+        assert np.allclose(s.by_id("frc"), f_ref, rtol=1e-8, atol=1e-12 * np.abs(f_ref).max())
+
+
+def _cubic_lattice(m, overlap):
+    """Equal spheres on a simple cubic lattice of spacing 2R - overlap filling the cell."""
+    a = 2 * R - overlap
+    g = (np.arange(m) + 0.5) * a
+    pos = np.array(np.meshgrid(g, g, g, indexing="ij")).reshape(3, -1).T
+    return pos, np.full(len(pos), R), np.full(3, m * a), a
+
+
+def test_love_weber_stress_of_a_strained_lattice_is_analytic():
+    """A simple cubic lattice with overlap delta along the axes: every grain has one
+    contact per axis (force Kn delta, branch a = 2R - delta) in a volume a^3, so
+    sigma_aa = Kn delta / a^2, and d sigma / d eps = Kn / a (affine strain is exact here)."""
+    law = ContactLaw()
+    delta = 0.01 * R
+    pos, rad, length, a = _cubic_lattice(5, delta)
+    s = PeriodicSystem(pos, rad, length, law=law, damping=0.0, dt=1e-7)
+    s.run(1)
+    kn = stiffnesses(R, R, law.Ec, law.alpha_s, law.alpha_r)[0]
+    assert np.allclose(s.stress, kn * delta / a ** 2, rtol=1e-9)
+    assert np.allclose(s.cell[6], kn / a, rtol=1e-9)
+    sig = s.love_weber_stress()
+    assert np.allclose(np.diag(sig), kn * delta / a ** 2, rtol=1e-9)
+    assert abs(sig[0, 1]) < 1e-9 * sig[0, 0]
+
+
+def test_cell_servo_reaches_its_target_in_one_step_of_gain_one():
+    """On the lattice, where the affine stiffness is exact and no grain feels a net force,
+    a servo of gain 1 moves each side nearly to its own target in one step: the stiffness
+    Kn / a leaves out the change of the branch length, a relative error 2 delta / a = 1 %
+    of the step; the error then shrinks by that factor each step. The stress the contacts
+    carry afterwards (numpy, independent of the kernel's sum) equals the targets."""
+    law = ContactLaw()
+    pos, rad, length, a = _cubic_lattice(5, 0.01 * R)
+    s = PeriodicSystem(pos, rad, length, law=law, damping=0.0, dt=1e-7, servo_gain=1.0,
+                       max_strain_rate=1e6)
+    s.run(1)
+    sig0 = s.stress
+    targets = np.array([2e5, 1e5, 5e4])
+    for ax in range(3):
+        s.servo(targets[ax], axes=[ax])
+    s.run(1)  # measures, then strains
+    s.run(1)  # measures the strained lattice
+    err = np.abs(s.stress - targets) / np.abs(sig0 - targets)
+    assert np.all(err < 2.5 * 0.01 / 1.99) and np.all(err > 0.0)
+    s.run(4)
+    assert np.allclose(np.diag(s.love_weber_stress()), targets, rtol=1e-7)
+    assert np.allclose(s.stress, targets, rtol=1e-7)
+
+
+def test_compacted_periodic_packing_holds_the_servo_target():
+    """A random packing compacted isotropically in the cell: the Love-Weber stress from
+    the contact table (numpy, after the run) equals the servo's target on every axis
+    within the compaction tolerance and the kernel's running sum (the last step's) agrees
+    with it; the largest overlap lies between 4 p / Ec of the radius (the mean contact's
+    scale) and 10 times that (the exponential tail of the force distribution). (Shear stresses are not zero: the cell has no shear freedom, and 300 grains lock
+    in about 10 % of p; the rigid-wall box has none by its frictionless walls.)"""
+    from rootsweep.scenes.periodic_triaxial import compact_periodic
+    from rootsweep.config import validate
+    smp = validate({"sample": {"D50": 1e-3, "D_chamber": 0.01, "porosity": 0.42,
+                               "stress_tol": 0.01, "unbalanced_tol": 0.02}})["sample"]
+    s, info = compact_periodic(smp, 300)
+    sig = s.love_weber_stress()
+    p = smp["pressure"]
+    assert np.allclose(np.diag(sig), p, rtol=0.02)
+    assert np.allclose(s.stress, np.diag(sig), rtol=1e-3)
+    assert s.porosity() <= 0.42 + smp["porosity_tol"]
+    scale = 4 * p / smp["contact"]["Ec"]
+    assert scale < s.info[0] < 10 * scale
+
+
+PERIODIC_SCRIPT = r"""
+import numpy as np
+from rootsweep.config import validate
+from rootsweep.scenes.periodic_triaxial import compact_periodic, run_triaxial_periodic
+import numba
+smp = validate({"sample": {"D50": 1e-3, "D_chamber": 0.01, "porosity": 0.42,
+                           "unbalanced_tol": 0.05}})["sample"]
+s, _ = compact_periodic(smp, 200)
+r = run_triaxial_periodic(s, 1e5, 1e-3, 1e-2, 0.01, 200)
+print(numba.get_num_threads(), s.rebuilds, s.state_sha256())
+"""
+
+
+def test_periodic_cell_bit_identical_for_1_and_2_threads():
+    """Compaction (servo on three sides, friction lowered) and shear (one side strained,
+    two servo-held) give the same state hash under 1 and 2 Numba threads."""
+    out = {}
+    for t in ("1", "2"):
+        env = dict(os.environ, NUMBA_NUM_THREADS=t)
+        r = subprocess.run([sys.executable, "-c", PERIODIC_SCRIPT], env=env, check=True,
+                           capture_output=True, text=True)
+        threads, rebuilds, sha = r.stdout.split()
+        assert threads == t
+        out[t] = (int(rebuilds), sha)
+    assert out["1"][0] > 1
+    assert out["1"] == out["2"]

@@ -95,9 +95,20 @@ def _triaxial(args):
     import xarray as xr
     from . import config as cfgmod
     from . import packing, store
-    from .scenes.triaxial import run_triaxial
-    src = read_packing(args.packing)
-    cfg = cfgmod.validate(json.loads(src.attrs["config"]))
+    from .analysis.triaxial import angles
+    from .dem.system import ConfigError
+    if args.periodic:
+        if args.config is None or args.packing is not None:
+            raise ConfigError("triaxial --periodic compacts its own periodic sample: give "
+                              "--config (a YAML file with a 'sample' section) and --grains, "
+                              "not --packing")
+        cfg = cfgmod.load(args.config)
+    else:
+        if args.packing is None:
+            raise ConfigError("triaxial: give --packing (a compacted packing file), or "
+                              "--periodic with --config and --grains")
+        src = read_packing(args.packing)
+        cfg = cfgmod.validate(json.loads(src.attrs["config"]))
     tri = cfg["sample"]["triaxial"]
     if args.inertial_number is not None:
         tri["inertial_number"] = cfgmod.check_number("--inertial-number", args.inertial_number,
@@ -108,10 +119,17 @@ def _triaxial(args):
         tri["time_step"] = args.time_step
     if args.safety is not None:
         tri["safety"] = cfgmod.check_number("--safety", args.safety, 0, 1)
-    s = packing.from_dataset(src)
-    if tri["time_step"] is not None:
-        s.set_time_step(tri["time_step"], tri["safety"])
-    sigma3 = float(src.attrs["pressure_target"])
+    if args.periodic:
+        s, sigma3, d50, extra = _periodic_sample(cfg, args, tri)
+    else:
+        s = packing.from_dataset(src)
+        if tri["time_step"] is not None:
+            s.set_time_step(tri["time_step"], tri["safety"])
+        sigma3 = float(src.attrs["pressure_target"])
+        d50 = float(src.attrs["D50"])
+        extra = dict(boundary="rigid walls", packing=str(args.packing),
+                     time_step=s.time_step, spectral_solves=int(s.spectral_state[3]),
+                     porosity=float(src.attrs["porosity"]))
     bar = _progress_bar("triaxial")
 
     def progress(sy, rec):
@@ -119,10 +137,17 @@ def _triaxial(args):
         bar.set_postfix_str(f"axial strain {rec['axial_strain'][-1]:.4f}; s1 "
                             f"{rec['sigma1'][-1] / 1e3:.1f} kPa; s3 {rec['sigma3'][-1] / 1e3:.1f} kPa")
 
-    r = run_triaxial(s, sigma3, float(src.attrs["D50"]), tri["inertial_number"],
-                     tri["max_axial_strain"], tri["record_every"], progress)
+    if args.periodic:
+        from .scenes.periodic_triaxial import run_triaxial_periodic
+        r = run_triaxial_periodic(s, sigma3, d50, tri["inertial_number"],
+                                  tri["max_axial_strain"], tri["record_every"], progress)
+    else:
+        from .scenes.triaxial import run_triaxial
+        r = run_triaxial(s, sigma3, d50, tri["inertial_number"], tri["max_axial_strain"],
+                         tri["record_every"], progress)
     bar.close()
     rec = r["records"]
+    ang = angles(rec)
     ds = xr.Dataset({
         "axial_strain": ("step", rec["axial_strain"], {"units": "1"}),
         "volumetric_strain": ("step", rec["volumetric_strain"],
@@ -132,17 +157,51 @@ def _triaxial(args):
     }, coords={"step": ("step", rec["steps"], {"units": "1"})})
     ds.attrs.update(store.provenance(cfg, numba.get_num_threads(), r["wall_seconds"],
                                      int(rec["steps"][-1]), s.n))
-    ds.attrs.update(friction_angle_deg=r["friction_angle_deg"],
-                    peak_axial_strain=r["peak_axial_strain"], strain_rate=r["strain_rate"],
-                    inertial_number=r["inertial_number"], packing=str(args.packing),
-                    dt=float(s.dt), time_step=s.time_step, safety=float(s.safety),
-                    spectral_solves=int(s.spectral_state[3]),
+    ds.attrs.update(ang)
+    ds.attrs.update(extra)
+    ds.attrs.update(strain_rate=r["strain_rate"], inertial_number=r["inertial_number"],
+                    dt=float(s.dt), safety=float(s.safety), grains=int(s.n),
                     paper_friction_angle_deg=38.1)
     store.write(ds, args.out)
-    print(f"{args.out}: peak friction angle {r['friction_angle_deg']:.2f} deg at axial strain "
-          f"{r['peak_axial_strain']:.4f} (paper: 38.1 deg); {s.n} grains, "
+    print(f"{args.out}: {extra['boundary']}, {s.n} grains, porosity {extra['porosity']:.4f}: "
+          f"peak friction angle {ang['friction_angle_deg']:.2f} deg at axial strain "
+          f"{ang['peak_axial_strain']:.4f}, critical state "
+          f"{ang['critical_state_angle_deg']:.2f} +/- {ang['critical_state_sem_deg']:.2f} deg, "
+          f"dilatancy {ang['dilatancy_angle_deg']:.2f} deg (paper: 38.1 deg); "
           f"{r['wall_seconds']:.1f} s")
     return 0
+
+
+def _periodic_sample(cfg, args, tri):
+    """Compact args.grains grains of the config's sample into a periodic cell."""
+    from .dem.system import ConfigError
+    from .scenes.periodic_triaxial import compact_periodic
+    smp = cfg["sample"]
+    if args.grains is None:
+        raise ConfigError("triaxial --periodic: give --grains (number of grains, >= 8)")
+    if args.seed is not None:
+        smp["seed"] = args.seed
+    bar = _progress_bar("periodic compaction")
+
+    def progress(s, stage, sig, ub):
+        bar.update(s.steps - bar.n)
+        bar.set_postfix_str(f"{stage}; cell {sig.min() / 1e3:.1f}-{sig.max() / 1e3:.1f} kPa; "
+                            f"porosity {s.porosity():.4f}; unbalanced {ub:.3g}")
+
+    s, info = compact_periodic(smp, args.grains, progress)
+    bar.close()
+    porosity = s.porosity()
+    s.set_time_step(tri["safety"])  # the periodic cell has the Gershgorin step only
+    return s, float(smp["pressure"]), float(smp["D50"]), dict(
+        boundary="periodic", porosity=porosity, porosity_target=smp["porosity"],
+        compaction_seconds=info["wall_seconds"], compaction_steps=int(s.steps),
+        compaction_stages=json_stages(info["stages"]), time_step="gershgorin",
+        seed=int(smp["seed"]), coordination_number=s.coordination_number())
+
+
+def json_stages(stages):
+    import json
+    return json.dumps([[str(a), float(b), int(c), float(d)] for a, b, c, d in stages])
 
 
 def _penetrate(args):
@@ -301,8 +360,16 @@ def build_parser():
     c.add_argument("--config", required=True, help="YAML config with a 'sample' section")
     c.add_argument("--out", required=True, help="packing file to write (.h5)")
     c.set_defaults(func=_compact)
-    t = sub.add_parser("triaxial", help="drained triaxial compression of a packing")
-    t.add_argument("--packing", required=True)
+    t = sub.add_parser("triaxial", help="drained triaxial compression of a packing, or "
+                                        "(--periodic) of a periodic cell it compacts itself")
+    t.add_argument("--packing", default=None, help="packing file (rigid-wall box)")
+    t.add_argument("--periodic", action="store_true",
+                   help="no walls: compact --grains grains of --config's sample into a "
+                        "periodic cell, then shear it (lateral stresses servo-held)")
+    t.add_argument("--config", default=None, help="with --periodic: YAML with 'sample'")
+    t.add_argument("--grains", type=_positive_int("grains", 8, 10_000_000), default=None)
+    t.add_argument("--seed", type=_positive_int("seed", 0), default=None,
+                   help="with --periodic: sample.seed of the cloud")
     t.add_argument("--out", required=True)
     t.add_argument("--inertial-number", type=float, default=None)
     t.add_argument("--max-strain", type=float, default=None)

@@ -77,7 +77,7 @@ properties:
         default: {}
         properties:
           inertial_number: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.001, description: "sets the axial strain rate: I = rate D50 sqrt(rho / sigma3)"}
-          max_axial_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.12}
+          max_axial_strain: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.2, description: "the test ends here (the critical-state angle is the mean over 15-20 %)"}
           record_every: {type: integer, minimum: 1, default: 500}
           time_step: {type: [string, "null"], enum: [gershgorin, spectral, null], default: null, description: "null: keep the packing's dt and kind; else dt = safety x this kind of critical step"}
           safety: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.8}

@@ -1,0 +1,359 @@
+"""The compiled time loop of a deforming periodic cell (issue 13): no walls, no intruder.
+
+The cell is [0, L_a) along each axis a, repeated in space, and deforms along its axes only
+(no shear, so no Lees-Edwards images): each step every axis is stretched by a factor
+1 + de_a, either prescribed (``MODE_RATE``: dL_a / dt = ``lvel[a]``, e.g. the triaxial
+test's axial compression) or from a stress servo (``MODE_STRESS``: the cell side moves
+outward by de = gain (sigma_aa - target_a) / K_a, K_a = d sigma_aa / d eps_aa of an affine
+strain of the current contacts, the periodic counterpart of Yade's wall servo and of its
+PeriTriaxController's stiffness rule; |de| <= ``max_strain_step``).
+
+Kinematics (a homogeneous deformation, as Yade's cell with its homothetic displacement):
+the velocities integrated are the fluctuations u about the affine field edot_a x_a; the
+positions drift with u and are then mapped affinely, x_a <- (1 + de_a) x_a. A pair (i, j)
+interacts through its image x_j + s L (s from the neighbour list, periodic.py); the image's
+velocity relative to i is u_j - u_i + edot d (d the branch vector), so the contact law
+sees the affine relative motion of the pair as well as the fluctuation. Cundall's local
+damping acts on the fluctuation.
+
+Stress (Love-Weber, compression positive): sigma_ab = (1 / V) sum_c f_a d_b over the
+contacts, f the force on j and d = x_j + s L - x_i; only the diagonal is needed by the servo
+and recorded (the kinetic part is left out: quasi-static tests, I <= 1e-3).
+
+Verlet list: valid while every grain's fluctuation since the build is below skin / 2 less
+the affine change of the longest listed pair, |L / L_build - 1| (2 r_max + skin) / 2.
+
+Deterministic as simulate.py: rows summed by one thread each, per-row stress partials and
+per-block partials reduced serially in a fixed order.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .contact_law import sphere_sphere, stiffnesses
+from .integrator import kick_drift
+from .simulate import BLOCK, DEEP_OVERLAP, DONE, NONFINITE, REBUILD  # noqa: F401 (codes)
+from .timestep import _contact_rows
+
+# how an axis of the cell deforms
+MODE_RATE = 0    # prescribed dL/dt (lvel), zero: a fixed side
+MODE_STRESS = 1  # stress servo to target[a]
+
+
+@njit(cache=True, parallel=True)
+def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc, trq, ovr,
+                srow, dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
+    """Contact forces of every listed pair through its image; row-owned sums into frc/trq,
+    reactions into out; srow[i] = (sum f_a d_a (3), sum Kn d_a^4 / |d|^2 (3)) of row i."""
+    n = pos.shape[0]
+    for i in prange(n):
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+        tx = 0.0
+        ty = 0.0
+        tz = 0.0
+        sx = 0.0
+        sy = 0.0
+        sz = 0.0
+        kx = 0.0
+        ky = 0.0
+        kz = 0.0
+        worst = 0.0
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        zi = pos[i, 2]
+        ri = rad[i]
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            dx = pos[j, 0] + shift[k, 0] * length[0] - xi
+            dy = pos[j, 1] + shift[k, 1] * length[1] - yi
+            dz = pos[j, 2] + shift[k, 2] * length[2] - zi
+            rs = ri + rad[j]
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 >= rs * rs:
+                for c in range(6):
+                    hist[k, c] = 0.0
+                    out[k, c] = 0.0
+                continue
+            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
+             fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
+                xi, yi, zi, xi + dx, yi + dy, zi + dz, ri, rad[j],
+                vel[i, 0], vel[i, 1], vel[i, 2],
+                vel[j, 0] + edot[0] * dx, vel[j, 1] + edot[1] * dy, vel[j, 2] + edot[2] * dz,
+                omg[i, 0], omg[i, 1], omg[i, 2], omg[j, 0], omg[j, 1], omg[j, 2],
+                hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
+                dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+            hist[k, 0] = fsx
+            hist[k, 1] = fsy
+            hist[k, 2] = fsz
+            hist[k, 3] = mrx
+            hist[k, 4] = mry
+            hist[k, 5] = mrz
+            out[k, 0] = cfx
+            out[k, 1] = cfy
+            out[k, 2] = cfz
+            out[k, 3] = tjx
+            out[k, 4] = tjy
+            out[k, 5] = tjz
+            fx -= cfx
+            fy -= cfy
+            fz -= cfz
+            tx += tix
+            ty += tiy
+            tz += tiz
+            sx += cfx * dx
+            sy += cfy * dy
+            sz += cfz * dz
+            kn = stiffnesses(ri, rad[j], ec, alpha_s, alpha_r)[0]
+            kx += kn * dx ** 4 / d2
+            ky += kn * dy ** 4 / d2
+            kz += kn * dz ** 4 / d2
+            rmin = ri if ri < rad[j] else rad[j]
+            if delta / rmin > worst:
+                worst = delta / rmin
+        frc[i, 0] = fx
+        frc[i, 1] = fy
+        frc[i, 2] = fz
+        trq[i, 0] = tx
+        trq[i, 1] = ty
+        trq[i, 2] = tz
+        ovr[i] = worst
+        srow[i, 0] = sx
+        srow[i, 1] = sy
+        srow[i, 2] = sz
+        srow[i, 3] = kx
+        srow[i, 4] = ky
+        srow[i, 5] = kz
+
+
+@njit(cache=True, parallel=True)
+def gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
+                     dt, damping, scale, since_build, b_disp, b_ov, b_bad):
+    """Gather the reactions, integrate the fluctuations, map the positions affinely
+    (x_a <- scale_a x_a); per-block largest fluctuation since the build (squared), largest
+    overlap ratio and first non-finite grain."""
+    n = pos.shape[0]
+    nb = b_disp.shape[0]
+    for b in prange(nb):
+        dmax = 0.0
+        omax = 0.0
+        bad = -1
+        for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
+            fx = frc[i, 0]
+            fy = frc[i, 1]
+            fz = frc[i, 2]
+            tx = trq[i, 0]
+            ty = trq[i, 1]
+            tz = trq[i, 2]
+            for q in range(trow[i], trow[i + 1]):
+                k = tlist[q]
+                fx += out[k, 0]
+                fy += out[k, 1]
+                fz += out[k, 2]
+                tx += out[k, 3]
+                ty += out[k, 4]
+                tz += out[k, 5]
+            frc[i, 0] = fx
+            frc[i, 1] = fy
+            frc[i, 2] = fz
+            trq[i, 0] = tx
+            trq[i, 1] = ty
+            trq[i, 2] = tz
+            if ovr[i] > omax:
+                omax = ovr[i]
+            im = inv_m[i]
+            ii = inv_i[i]
+            x, vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
+            pos[i, 0] = x * scale[0]
+            x, vel[i, 1] = kick_drift(pos[i, 1], vel[i, 1], fy, im, dt, damping)
+            pos[i, 1] = x * scale[1]
+            x, vel[i, 2] = kick_drift(pos[i, 2], vel[i, 2], fz, im, dt, damping)
+            pos[i, 2] = x * scale[2]
+            _, omg[i, 0] = kick_drift(0.0, omg[i, 0], tx, ii, dt, damping)
+            _, omg[i, 1] = kick_drift(0.0, omg[i, 1], ty, ii, dt, damping)
+            _, omg[i, 2] = kick_drift(0.0, omg[i, 2], tz, ii, dt, damping)
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[i, a] - since_build[a] * pos0[i, a]) ** 2
+            if not (d2 < np.inf) or not (abs(omg[i, 0]) + abs(omg[i, 1]) + abs(omg[i, 2])
+                                         < np.inf):
+                if bad < 0:
+                    bad = i
+            elif d2 > dmax:
+                dmax = d2
+        b_disp[b] = dmax
+        b_ov[b] = omax
+        b_bad[b] = bad
+
+
+@njit(cache=True)
+def cell_strain_step(sig, stiff, length, mode, lvel, target, gain, max_step, dt):
+    """Strain increment de_a of each axis for this step (see the module docstring)."""
+    de = np.zeros(3)
+    for a in range(3):
+        if mode[a] == MODE_STRESS:
+            if stiff[a] > 0.0:
+                e = gain * (sig[a] - target[a]) / stiff[a]
+            else:
+                e = -max_step if target[a] > 0.0 else 0.0  # no contact yet: close in
+            if e > max_step:
+                e = max_step
+            elif e < -max_step:
+                e = -max_step
+            de[a] = e
+        else:
+            de[a] = lvel[a] * dt / length[a]
+    return de
+
+
+@njit(cache=True)
+def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, row, pj, shift, hist,
+            out, trow, tlist, cell, params, rolling, info):
+    """Run up to nsteps steps. Returns (status, steps done).
+
+    cell: (7, 3) rows length, length at the build, mode, lvel, target, stress, stiffness
+    (the last two: Love-Weber diagonal and servo stiffness of the last step). params: dt,
+    ec, alpha_s, alpha_r, tan_phi, eta_r, damping, skin, max_overlap, gain, max_strain_step,
+    r_max. info: [0] largest overlap ratio, [1] first non-finite grain (or -1), [2] the
+    fluctuation since the build (squared)."""
+    n = pos.shape[0]
+    dt, ec, alpha_s, alpha_r, tan_phi, eta_r = (params[0], params[1], params[2], params[3],
+                                                params[4], params[5])
+    damping, skin, max_ov, gain, max_step, r_max = (params[6], params[7], params[8],
+                                                    params[9], params[10], params[11])
+    length = cell[0]
+    build = cell[1]
+    mode = cell[2]
+    lvel = cell[3]
+    target = cell[4]
+    sig = cell[5]
+    stiff = cell[6]
+    nb = (n + BLOCK - 1) // BLOCK
+    b_disp = np.zeros(nb)
+    b_ov = np.zeros(nb)
+    b_bad = np.zeros(nb, dtype=np.int64)
+    ovr = np.zeros(n)
+    srow = np.zeros((n, 6))
+    edot = np.zeros(3)
+    since = np.empty(3)
+    for a in range(3):
+        edot[a] = info[3 + a]  # the strain rate of the last step (carried across calls)
+    for step in range(nsteps):
+        pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc, trq,
+                    ovr, srow, dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+        vol = length[0] * length[1] * length[2]
+        for a in range(3):
+            sig[a] = 0.0
+            stiff[a] = 0.0
+        for i in range(n):
+            for a in range(3):
+                sig[a] += srow[i, a]
+                stiff[a] += srow[i, 3 + a]
+        for a in range(3):
+            sig[a] /= vol
+            stiff[a] /= vol
+        de = cell_strain_step(sig, stiff, length, mode, lvel, target, gain, max_step, dt)
+        for a in range(3):
+            edot[a] = de[a] / dt
+            de[a] += 1.0  # the scale factor
+            length[a] *= de[a]
+            since[a] = length[a] / build[a]
+        gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
+                         dt, damping, de, since, b_disp, b_ov, b_bad)
+        dmax = 0.0
+        omax = 0.0
+        bad = -1
+        for b in range(nb):
+            if b_disp[b] > dmax:
+                dmax = b_disp[b]
+            if b_ov[b] > omax:
+                omax = b_ov[b]
+            if bad < 0 and b_bad[b] >= 0:
+                bad = b_bad[b]
+        info[0] = omax
+        info[1] = bad
+        info[2] = dmax
+        for a in range(3):
+            info[3 + a] = edot[a]
+        if bad >= 0:
+            return NONFINITE, step + 1
+        if omax > max_ov:
+            return DEEP_OVERLAP, step + 1
+        strain = 0.0
+        for a in range(3):
+            strain = max(strain, abs(since[a] - 1.0))
+        if math.sqrt(dmax) + 0.5 * strain * (2.0 * r_max + skin) > 0.5 * skin:
+            return REBUILD, step + 1
+    return DONE, nsteps
+
+
+@njit(cache=True)
+def gershgorin_rows(rad, inv_m, inv_i, row, pj, shift, pos, length, ec, alpha_s, alpha_r,
+                    shear, rolling):
+    """Row sums (translation, rotation) of every grain over its touching image pairs: the
+    periodic counterpart of timestep.gershgorin_rows (same bound, no walls)."""
+    n = pos.shape[0]
+    ru = np.zeros(n)
+    rw = np.zeros(n)
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d = 0.0
+            for a in range(3):
+                d += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
+            delta = rad[i] + rad[j] - math.sqrt(d)
+            if delta <= 0.0:
+                continue
+            kn, ks, kr = stiffnesses(rad[i], rad[j], ec, alpha_s, alpha_r)
+            ks = ks if shear else 0.0
+            kr = kr if rolling else 0.0
+            a_i = rad[i] - 0.5 * delta
+            a_j = rad[j] - 0.5 * delta
+            u, w = _contact_rows(a_i, a_j, inv_m[i], inv_m[j], inv_i[i], inv_i[j], kn, ks, kr)
+            ru[i] += u
+            rw[i] += w
+            u, w = _contact_rows(a_j, a_i, inv_m[j], inv_m[i], inv_i[j], inv_i[i], kn, ks, kr)
+            ru[j] += u
+            rw[j] += w
+    return ru, rw
+
+
+@njit(cache=True)
+def contacts(pos, rad, row, pj, shift, length, hist):
+    """Touching image pairs: (i, j, overlap, branch i->image of j (3), shear (3), rolling (3))."""
+    n = pos.shape[0]
+    cnt = 0
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
+            if d2 < (rad[i] + rad[j]) ** 2:
+                cnt += 1
+    ci = np.empty(cnt, dtype=np.int64)
+    cj = np.empty(cnt, dtype=np.int64)
+    delta = np.empty(cnt)
+    branch = np.empty((cnt, 3))
+    shear = np.empty((cnt, 3))
+    roll = np.empty((cnt, 3))
+    q = 0
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
+            if d2 < (rad[i] + rad[j]) ** 2:
+                ci[q] = i
+                cj[q] = j
+                delta[q] = rad[i] + rad[j] - math.sqrt(d2)
+                for a in range(3):
+                    branch[q, a] = pos[j, a] + shift[k, a] * length[a] - pos[i, a]
+                    shear[q, a] = hist[k, a]
+                    roll[q, a] = hist[k, 3 + a]
+                q += 1
+    return ci, cj, delta, branch, shear, roll
