@@ -56,6 +56,17 @@ sensitivity:
   velocities: [0.3, 1.0, 3.0]
 triaxial:
   chamber_per_d50: 12
+  # the pile-theory line's friction angle: a periodic cell (no walls) of this many grains
+  # at the sample's porosity (README, "The soil's friction angle")
+  periodic_grains: 8000
+# `snakemake -j2 triaxial_sizes` (its own target, about 60 minutes): sample-size series
+# of both boundary types; rigid boxes of 12.5 / 19.8 / 31.4 D50 hold about 2,000 / 8,000
+# / 32,000 grains at porosity 0.41
+triaxial_sizes:
+  grains: [2000, 8000, 32000]
+  seeds: [3, 2, 1]
+  porosities: [0.39, 0.41]
+  chamber_per_d50: [12.5, 19.8, 31.4]
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:

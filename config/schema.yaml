@@ -51,8 +51,19 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      chamber_per_d50: {type: number, minimum: 3}
+      chamber_per_d50: {type: number, minimum: 3, description: "the rigid-wall box of the plain packing (Fig. 7's forces, the walled triaxial test)"}
+      periodic_grains: {type: integer, minimum: 100, maximum: 1000000, default: 8000, description: "grains of the periodic-cell triaxial test whose friction angle the pile-theory line uses (issue 13; sizes converged from 8,000 on, README)"}
     required: [chamber_per_d50]
+  triaxial_sizes:
+    type: object
+    additionalProperties: false
+    description: "`snakemake -j2 triaxial_sizes`: the friction angle against sample size for both boundary types"
+    properties:
+      grains: {type: array, items: {type: integer, minimum: 100}, description: "periodic cells of these many grains"}
+      seeds: {type: array, items: {type: integer, minimum: 1}, description: "packings per size (same length as grains)"}
+      porosities: {type: array, items: {type: number, exclusiveMinimum: 0.26, exclusiveMaximum: 0.6}, description: "periodic target porosities"}
+      chamber_per_d50: {type: array, items: {type: number, minimum: 3}, description: "rigid-wall boxes (at sample.porosity), same length as grains"}
+    required: [grains, seeds, porosities, chamber_per_d50]
   analysis:
     type: object
     additionalProperties: false

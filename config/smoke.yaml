@@ -33,6 +33,12 @@ sensitivity:
   velocities: [0.5, 1.0, 4.0]
 triaxial:
   chamber_per_d50: 7
+  periodic_grains: 300
+triaxial_sizes:
+  grains: [200, 300]
+  seeds: [1, 1]
+  porosities: [0.44]
+  chamber_per_d50: [6, 7]
 analysis:
   force_ratios: [0.05, 3.0]
 bench:

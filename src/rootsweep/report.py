@@ -125,11 +125,28 @@ def headline_rows(attrs):
         rows.append((f"<F_tip>/<F_particles>, D_root/D50 = {ratio:g} (Fig. 7)", ref, ours,
                      agreement))
     rows += _extra_ratio_rows(a)
-    phi = a.get("friction_angle_deg", math.nan)
-    rows.append(("friction angle of the soil (triaxial, peak)",
-                 f"{paper.FRICTION_ANGLE_DEG}°", f"{_fmt(phi, 3)}°",
-                 agree_relative(phi, paper.FRICTION_ANGLE_DEG)))
+    for prefix, what in (("", "pile-theory input"), ("walls_", "beside it")):
+        phi = a.get(f"{prefix}friction_angle_deg", math.nan)
+        where = _triaxial_basis(a, prefix)
+        rows.append((f"friction angle of the soil, triaxial peak ({where}; {what})",
+                     f"{paper.FRICTION_ANGLE_DEG}°", f"{_fmt(phi, 3)}°",
+                     agree_relative(phi, paper.FRICTION_ANGLE_DEG)))
+        cs = a.get(f"{prefix}critical_state_angle_deg", math.nan)
+        if _finite(cs):
+            rows.append((f"critical-state friction angle, 15-20 % axial strain ({where})",
+                         "n/a", f"{_fmt(cs, 3)} ± {_fmt(a.get(f'{prefix}critical_state_sem_deg'), 2)}°",
+                         "paper gives one angle"))
     return rows
+
+
+def _triaxial_basis(a, prefix):
+    """'periodic cell, 8000 grains, porosity 0.41' for the friction-angle rows."""
+    b = a.get(f"{prefix}friction_angle_boundary", "none")
+    n = int(a.get(f"{prefix}friction_angle_grains", 0) or 0)
+    por = a.get(f"{prefix}friction_angle_porosity", math.nan)
+    if b == "none":
+        return "no test"
+    return f"{b}, {n:,} grains, porosity {_fmt(por, 3)}"
 
 
 def _reduction_basis(a, ratio):

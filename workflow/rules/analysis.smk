@@ -5,7 +5,8 @@ rule analyse:
     input:
         runs=sweep_runs(),
         packing=PLAIN,
-        triaxial=TRIAX,
+        triaxial=TRIAX_PERIODIC,
+        triaxial_walls=TRIAX,
         sensitivity_chamber=sensitivity_chamber_runs(),
         sensitivity_velocity=sensitivity_velocity_runs(),
     output:
@@ -33,12 +34,14 @@ rule figures:
         sweep=rules.analyse.output.sweep,
         runs=sweep_runs(),
         packing=PLAIN,
+        triaxial=[TRIAX_PERIODIC, TRIAX],
     output:
         fig5=report("results/figures/fig5_sensitivity.png", caption="../report/figure.rst", category="Figures"),
         fig6=report("results/figures/fig6_force_pressure.png", caption="../report/figure.rst", category="Figures"),
         fig7=report("results/figures/fig7_contact_pdf.png", caption="../report/figure.rst", category="Figures"),
         fig8=report("results/figures/fig8_growth_vs_push.png", caption="../report/figure.rst", category="Figures"),
         speed=report("results/figures/fig_speed.png", caption="../report/figure.rst", category="Figures"),
+        triaxial=report("results/figures/fig_triaxial.png", caption="../report/figure.rst", category="Figures"),
     log:
         "results/logs/figures.log",
     benchmark:
@@ -76,3 +79,29 @@ rule report:
         mem_mb=500,
     script:
         "../scripts/report.py"
+
+
+# ---- the friction angle against sample size, both boundary types (its own target)
+
+
+rule triaxial_sizes_analysis:
+    input:
+        tests=triaxial_size_runs(),
+    output:
+        sizes="results/analysis/triaxial_sizes.h5",
+        figure=report("results/figures/fig_triaxial_sizes.png", caption="../report/figure.rst", category="Figures"),
+        curves=report("results/figures/fig_triaxial_curves.png", caption="../report/figure.rst", category="Figures"),
+    log:
+        "results/logs/triaxial_sizes.log",
+    threads: 1
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=1000,
+    script:
+        "../scripts/triaxial_sizes.py"
+
+
+rule triaxial_sizes:
+    input:
+        rules.triaxial_sizes_analysis.output,

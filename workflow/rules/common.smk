@@ -124,6 +124,32 @@ PLAIN = f"results/packings/plain_c{fmt(config['triaxial']['chamber_per_d50'])}.h
 TRIAX = f"results/triaxial/plain_c{fmt(config['triaxial']['chamber_per_d50'])}.h5"
 
 
+def periodic_triaxial_path(grains, porosity, seed=0):
+    """results/triaxial/periodic_n<grains>_p<porosity>_s<seed>.h5: the periodic-cell test."""
+    return f"results/triaxial/periodic_n{int(grains)}_p{fmt(porosity)}_s{int(seed)}.h5"
+
+
+# the friction angle of the pile-theory line: a periodic cell at the sample's porosity
+TRIAX_PERIODIC = periodic_triaxial_path(config["triaxial"].get("periodic_grains", 8000),
+                                        config["sample"]["porosity"])
+
+
+def triaxial_size_runs():
+    """The triaxial_sizes target's tests: periodic cells (every porosity, size, seed) and
+    rigid-wall boxes (sample.porosity) of about the same sizes."""
+    ts = config.get("triaxial_sizes")
+    if not ts:
+        return []
+    if not (len(ts["grains"]) == len(ts["seeds"]) == len(ts["chamber_per_d50"])):
+        raise ValueError("triaxial_sizes: grains, seeds and chamber_per_d50 must have the "
+                         "same length (one entry per sample size)")
+    out = [periodic_triaxial_path(n, p, k) for p in ts["porosities"]
+           for n, m in zip(ts["grains"], ts["seeds"]) for k in range(m)]
+    out += [f"results/triaxial/plain_c{fmt(c)}_seed{k}.h5"
+            for c, m in zip(ts["chamber_per_d50"], ts["seeds"]) for k in range(m)]
+    return out
+
+
 # ---- speed against error (speed_vs_error.smk)
 import math
 

@@ -78,6 +78,8 @@ rule compact_plain:
         warm=rules.numba_warm.output,
     output:
         "results/packings/plain_c{cd50}.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
     log:
         "results/logs/compact_plain_c{cd50}.log",
     benchmark:
@@ -93,15 +95,65 @@ rule compact_plain:
         "../scripts/compact.py"
 
 
+rule compact_plain_seed:
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/packings/plain_c{cd50}_seed{seed}.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
+        seed=r"[0-9]+",
+    log:
+        "results/logs/compact_plain_c{cd50}_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/compact_plain_c{cd50}_seed{seed}.tsv"
+    params:
+        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50, seed=int(w.seed)),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=2000,
+    script:
+        "../scripts/compact.py"
+
+
+rule triaxial_periodic:
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/triaxial/periodic_n{grains}_p{porosity}_s{seed}.h5",
+    wildcard_constraints:
+        grains=r"[0-9]+",
+        porosity=r"[0-9.]+",
+        seed=r"[0-9]+",
+    log:
+        "results/logs/triaxial_periodic_n{grains}_p{porosity}_s{seed}.log",
+    benchmark:
+        "results/benchmarks/triaxial_periodic_n{grains}_p{porosity}_s{seed}.tsv"
+    params:
+        sample=lambda w: dict(config["sample"], porosity=float(w.porosity), seed=int(w.seed),
+                              D_chamber=config["triaxial"]["chamber_per_d50"] * D50),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=4000,
+    script:
+        "../scripts/triaxial_periodic.py"
+
+
 rule triaxial:
     input:
-        packing="results/packings/plain_c{cd50}.h5",
+        packing="results/packings/plain_c{name}.h5",
     output:
-        "results/triaxial/plain_c{cd50}.h5",
+        "results/triaxial/plain_c{name}.h5",
+    wildcard_constraints:
+        name=r"[0-9.]+(_seed[0-9]+)?",
     log:
-        "results/logs/triaxial_c{cd50}.log",
+        "results/logs/triaxial_c{name}.log",
     benchmark:
-        "results/benchmarks/triaxial_c{cd50}.tsv"
+        "results/benchmarks/triaxial_c{name}.tsv"
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

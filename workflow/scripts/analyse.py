@@ -3,7 +3,9 @@
 Expects (names of the rule's input/output/params/log):
     input.runs                  list of run files, growth and push (runs/<mode>/<name>.h5)
     input.packing               the compacted packing for <F_particles> / Fig. 7 (optional)
-    input.triaxial              triaxial file with attr friction_angle_deg (optional)
+    input.triaxial              triaxial file whose friction_angle_deg the pile line uses
+                                (the periodic cell's; optional)
+    input.triaxial_walls        the rigid-wall box's triaxial file, reported beside it
     input.sensitivity_chamber   run files of Fig. 5a, D_chamber/D_root varied (optional)
     input.sensitivity_velocity  run files of Fig. 5b, velocity varied (optional)
     output.sweep                the sweep file to write (results/analysis/sweep.h5)
@@ -22,6 +24,7 @@ with logged(sm) as log:
     ds = analyse(as_list(named(sm.input, "runs")),
                  packing_path=named(sm.input, "packing"),
                  triaxial_path=named(sm.input, "triaxial"),
+                 triaxial_walls_path=named(sm.input, "triaxial_walls"),
                  out_path=sm.output.sweep,
                  sensitivity_chamber=as_list(named(sm.input, "sensitivity_chamber")),
                  sensitivity_velocity=as_list(named(sm.input, "sensitivity_velocity")),

@@ -9,6 +9,7 @@ Expects:
                     output.figures, a directory() in which the standard names are written
                     (fig5_sensitivity, fig6_force_pressure, fig7_contact_pdf,
                     fig8_growth_vs_push, fig_speed; .png and .pdf)
+    input.triaxial  triaxial files of fig_triaxial (optional)
     params.fig8_ratios   ratios of the Fig. 8 panels (default [0.1, 6.8])
     log[0]          log file
 """
@@ -32,6 +33,7 @@ with logged(sm) as log:
         "fig7": lambda p: plots.fig7_contact_forces(packing, p, sweep),
         "fig8": lambda p: plots.fig8_growth_vs_push(runs, p, ratios, sweep),
         "speed": lambda p: plots.fig_speed(sweep, p),
+        "triaxial": lambda p: plots.fig_triaxial(as_list(named(sm.input, "triaxial")), p),
     }
     for key, job in jobs.items():
         if out[key] is None or (key == "fig7" and packing is None):

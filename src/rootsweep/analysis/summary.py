@@ -137,15 +137,37 @@ def _sensitivity(paths, by, prefix, dim, rule):
     return ds, attrs
 
 
+def triaxial_attrs(path, prefix):
+    """The angles of one triaxial file as attrs (NaN without one): <prefix>friction_angle_deg
+    (peak), critical_state_angle_deg, dilatancy_angle_deg, and its boundary, grains and
+    porosity (friction_angle_boundary, ...)."""
+    keys = ("friction_angle_deg", "critical_state_angle_deg", "critical_state_sem_deg",
+            "dilatancy_angle_deg")
+    out = {f"{prefix}{k}": math.nan for k in keys}
+    out.update({f"{prefix}friction_angle_boundary": "none", f"{prefix}friction_angle_grains": 0,
+                f"{prefix}friction_angle_porosity": math.nan})
+    if path is None:
+        return out
+    with xr.open_dataset(path, engine=store.ENGINE) as tri:
+        for k in keys:
+            out[f"{prefix}{k}"] = float(tri.attrs.get(k, math.nan))
+        out[f"{prefix}friction_angle_boundary"] = str(tri.attrs.get("boundary", "rigid walls"))
+        out[f"{prefix}friction_angle_grains"] = int(tri.attrs.get("particles", 0))
+        out[f"{prefix}friction_angle_porosity"] = float(tri.attrs.get("porosity", math.nan))
+    return out
+
+
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
-            steady=None):
+            steady=None, triaxial_walls_path=None):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
     whose inter-particle forces give <F_particles> and Fig. 7 (None: NaN). triaxial_path:
-    triaxial file with ``friction_angle_deg`` (None: NaN). sensitivity_chamber /
+    the triaxial file whose peak ``friction_angle_deg`` the pile-theory line uses (the
+    periodic cell's, issue 13; None: NaN); triaxial_walls_path: the rigid-wall box's test,
+    reported beside it (attrs walls_*). sensitivity_chamber /
     sensitivity_velocity: run files of Fig. 5a / 5b. boundary: D_root/D50 separating the two
     regression regimes. steady: the steady-state thresholds (a mapping for SteadyRule; None:
     its defaults); only runs that pass enter the table, the fits and the headlines.
@@ -184,12 +206,11 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     ds["fit_force"] = ("ratio", fit_force, {"units": "N", "long_name":
                                            "regression line of mean_force, per regime"})
 
-    phi = math.nan
-    if triaxial_path is not None:
-        with xr.open_dataset(triaxial_path, engine=store.ENGINE) as tri:
-            phi = float(tri.attrs["friction_angle_deg"])
+    attrs.update(triaxial_attrs(triaxial_path, ""))
+    attrs.update(triaxial_attrs(triaxial_walls_path, "walls_"))
+    phi = attrs["friction_angle_deg"]
     attrs.update(
-        friction_angle_deg=phi, pile_a=float(a),
+        pile_a=float(a),
         pile_source="Meyerhof (1976) maximum N*_q, Das table, log interpolation",
         pile_Nq_max_40deg=pile_theory.nq_max(40.0),
         pile_pressure_40deg=pile_theory.pile_pressure(40.0, a),
@@ -276,6 +297,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                   force_ratios=list(force_ratios), bins=bins, a=a,
                   inputs=dict(runs=[str(x) for x in run_paths],
                               packing=str(packing_path), triaxial=str(triaxial_path),
+                              triaxial_walls=str(triaxial_walls_path),
                               sensitivity_chamber=[str(x) for x in sensitivity_chamber],
                               sensitivity_velocity=[str(x) for x in sensitivity_velocity]))
     run_files = ds.attrs.get("run_files", "{}")

@@ -72,3 +72,75 @@ def angles(records):
                 critical_state_angle_deg=cs, critical_state_sem_deg=cs_sem,
                 critical_state_records=n_cs, dilatancy_angle_deg=psi,
                 dilatancy_axial_strain=psi_at)
+
+
+def size_series(paths, out_path=None):
+    """The triaxial_sizes study: one row per test (boundary, grains, porosity, seed, angles)
+    and, per (boundary, target porosity, size), the mean and standard error over its
+    packings (NaN error for one packing). Written to out_path (HDF5) if given."""
+    import xarray as xr
+
+    from .. import store
+    rows = []
+    for p in paths:
+        with xr.open_dataset(p, engine=store.ENGINE) as ds:
+            a = ds.attrs
+            rows.append(dict(
+                path=str(p), boundary=str(a.get("boundary", "rigid walls")),
+                grains=int(a["particles"]), porosity=float(a["porosity"]),
+                porosity_target=float(a.get("porosity_target", _packing_target(a))),
+                seed=int(a.get("seed", -1)), peak=float(a["friction_angle_deg"]),
+                critical_state=float(a["critical_state_angle_deg"]),
+                dilatancy=float(a["dilatancy_angle_deg"]),
+                wall_seconds=float(a.get("wall_seconds", np.nan))
+                + float(a.get("compaction_seconds", 0.0))))
+    test = {k: ("test", np.array([r[k] for r in rows]), {"units": _unit(k)})
+            for k in rows[0]} if rows else {}
+    out = xr.Dataset(test)
+    # groups: the same boundary and target porosity, sizes within 25 % of each other
+    keys = []
+    for r in rows:
+        size = _size_class([q["grains"] for q in rows if q["boundary"] == r["boundary"]],
+                           r["grains"])
+        keys.append((r["boundary"], r["porosity_target"], size))
+    uniq = sorted(set(keys))
+    agg = {f"{v}_{s}": [] for v in ("peak", "critical_state", "dilatancy", "porosity")
+           for s in ("mean", "sem")}
+    agg.update(boundary=[], porosity_target=[], grains=[], packings=[])
+    for key in uniq:
+        idx = [i for i, k in enumerate(keys) if k == key]
+        agg["boundary"].append(key[0])
+        agg["porosity_target"].append(key[1])
+        agg["grains"].append(float(np.mean([rows[i]["grains"] for i in idx])))
+        agg["packings"].append(len(idx))
+        for v in ("peak", "critical_state", "dilatancy", "porosity"):
+            x = np.array([rows[i][v] for i in idx])
+            agg[f"{v}_mean"].append(float(np.mean(x)))
+            agg[f"{v}_sem"].append(float(np.std(x, ddof=1) / np.sqrt(len(x)))
+                                   if len(x) > 1 else np.nan)
+    for k, v in agg.items():
+        out[k] = ("case", np.array(v), {"units": _unit(k)})
+    out.attrs.update(cs_window="axial strain 0.15-0.20", paper_friction_angle_deg=38.1)
+    if out_path is not None:
+        store.write(out, out_path)
+    return out
+
+
+def _unit(name):
+    if name.split("_")[0] in ("peak", "critical", "dilatancy"):
+        return "deg"
+    return "s" if name == "wall_seconds" else "1"
+
+
+def _packing_target(attrs):
+    import json
+    try:
+        return float(json.loads(attrs["config"])["sample"]["porosity"])
+    except (KeyError, ValueError, TypeError):
+        return math.nan
+
+
+def _size_class(all_sizes, n):
+    """The smallest size within 25 % of n (tests of one nominal size share it)."""
+    near = [m for m in all_sizes if abs(m - n) <= 0.25 * n]
+    return min(near)

@@ -10,6 +10,8 @@ run, no sensitivity runs, ...) leaves that curve out and says so on the panel.
     fig7_contact_forces(packing_path, out, sweep_path=None)   Fig. 7: contact-force PDF
     fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None)   Fig. 8
     fig_speed(sweep_path, out)                 wall time and particle-steps/s of the runs
+    fig_triaxial(triaxial_paths, out)          stress ratio, volumetric strain vs axial strain
+    fig_triaxial_sizes(sizes_path, out)        friction angles against sample size
     make_all(sweep_path, run_paths, packing_path, out_dir)    all of them, standard names
 """
 
@@ -18,6 +20,7 @@ from .fig6 import fig6_force_pressure
 from .fig7 import fig7_contact_forces
 from .fig8 import fig8_growth_vs_push
 from .speed import fig_speed
+from .triaxial import fig_triaxial, fig_triaxial_sizes
 
 #: standard file names (DESIGN.md section 4) of each figure function
 FIGURE_NAMES = {
@@ -26,6 +29,7 @@ FIGURE_NAMES = {
     "fig7": "fig7_contact_pdf.png",
     "fig8": "fig8_growth_vs_push.png",
     "speed": "fig_speed.png",
+    "triaxial": "fig_triaxial.png",
 }
 
 
@@ -48,4 +52,5 @@ def make_all(sweep_path, run_paths, packing_path, out_dir):
 
 
 __all__ = ["fig5_sensitivity", "fig6_force_pressure", "fig7_contact_forces",
-           "fig8_growth_vs_push", "fig_speed", "make_all", "FIGURE_NAMES"]
+           "fig8_growth_vs_push", "fig_speed", "fig_triaxial", "fig_triaxial_sizes", "make_all",
+           "FIGURE_NAMES"]

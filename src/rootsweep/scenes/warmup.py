@@ -9,6 +9,7 @@ from .. import config as cfgmod
 from .. import packing
 from .penetration import penetrate
 from .sample import compact
+from .periodic_triaxial import compact_periodic, run_triaxial_periodic
 from .triaxial import run_triaxial
 
 
@@ -29,5 +30,8 @@ def warm_up(log=None):
     plain["intruder"] = None
     s, _ = compact(plain)
     run_triaxial(s, smp["pressure"], smp["D50"], 1e-2, 1e-4, 50)
+    loose = dict(plain, porosity=0.5, unbalanced_tol=0.05)
+    s, _ = compact_periodic(loose, 150)
+    run_triaxial_periodic(s, smp["pressure"], smp["D50"], 1e-2, 1e-4, 50)
     if log is not None:
         print(f"numba kernels compiled or loaded in {time.perf_counter() - t0:.1f} s", file=log)
