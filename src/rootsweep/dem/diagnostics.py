@@ -13,20 +13,26 @@ from .contact_law import stiffnesses, surface_normal_stiffness
 from .walls import ABSENT, wall_areas, wall_gap
 
 
+@njit(cache=True, inline="always")
+def _branch2(pos, i, j, sk, length):
+    """Squared length of the branch from i to the image x_j + sk L of j."""
+    d2 = 0.0
+    for a in range(3):
+        d2 += (pos[j, a] + sk[a] * length[a] - pos[i, a]) ** 2
+    return d2
+
+
 @njit(cache=True)
-def active_contacts(pos, rad, row, pj, hist):
-    """Touching pairs: (i, j, overlap, normal force magnitude, force on j (3), shear (3),
-    rolling moment (3), branch vector i->j (3)). Normal force from the current geometry."""
+def image_contacts(pos, rad, row, pj, shift, length, hist):
+    """Touching pairs of a list whose pair k joins i to the image x_j + shift[k] L of j
+    (periodic.py; all shifts zero without images): (i, j, overlap, branch i -> j (3),
+    shear spring (3), rolling spring (3))."""
     n = pos.shape[0]
-    cnt = 0
+    touching = np.zeros(pj.shape[0], dtype=np.bool_)
     for i in range(n):
         for k in range(row[i], row[i + 1]):
-            j = pj[k]
-            d2 = 0.0
-            for a in range(3):
-                d2 += (pos[j, a] - pos[i, a]) ** 2
-            if d2 < (rad[i] + rad[j]) ** 2:
-                cnt += 1
+            touching[k] = _branch2(pos, i, pj[k], shift[k], length) < (rad[i] + rad[pj[k]]) ** 2
+    cnt = int(touching.sum())
     ci = np.empty(cnt, dtype=np.int64)
     cj = np.empty(cnt, dtype=np.int64)
     delta = np.empty(cnt)
@@ -36,20 +42,24 @@ def active_contacts(pos, rad, row, pj, hist):
     q = 0
     for i in range(n):
         for k in range(row[i], row[i + 1]):
+            if not touching[k]:
+                continue
             j = pj[k]
-            d2 = 0.0
+            ci[q] = i
+            cj[q] = j
+            delta[q] = rad[i] + rad[j] - math.sqrt(_branch2(pos, i, j, shift[k], length))
             for a in range(3):
-                d2 += (pos[j, a] - pos[i, a]) ** 2
-            if d2 < (rad[i] + rad[j]) ** 2:
-                ci[q] = i
-                cj[q] = j
-                delta[q] = rad[i] + rad[j] - math.sqrt(d2)
-                for a in range(3):
-                    branch[q, a] = pos[j, a] - pos[i, a]
-                    shear[q, a] = hist[k, a]
-                    roll[q, a] = hist[k, 3 + a]
-                q += 1
+                branch[q, a] = pos[j, a] + shift[k, a] * length[a] - pos[i, a]
+                shear[q, a] = hist[k, a]
+                roll[q, a] = hist[k, 3 + a]
+            q += 1
     return ci, cj, delta, branch, shear, roll
+
+
+def active_contacts(pos, rad, row, pj, hist):
+    """Touching pairs of a list without images: see image_contacts."""
+    return image_contacts(pos, rad, row, pj, np.zeros((len(pj), 3), dtype=np.int64),
+                          np.zeros(3), hist)
 
 
 def contact_table(system):

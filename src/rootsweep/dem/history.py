@@ -107,3 +107,29 @@ def carry_history(old_row, old_pj, old_hist, new_index, new_row, new_pj):
                 f += 1
         found[i] = f
     return hist, found.sum(), m_j.shape[0]
+
+
+def set_springs_by_id(ids, row, pj, hist, id_i, id_j, springs):
+    """Write the springs of contacts named by original particle ids into hist (restarts):
+    each pair re-oriented to i < j in the current numbering (a swap flips the vectors,
+    which act on j) and found in the half list."""
+    where = np.empty(len(ids), dtype=np.int64)
+    where[ids] = np.arange(len(ids))
+    a, b = where[np.asarray(id_i)], where[np.asarray(id_j)]
+    h = np.array(springs, dtype=float)
+    swap = a > b
+    a, b = np.where(swap, b, a), np.where(swap, a, b)
+    h[swap] *= -1.0
+    for p, q, hh in zip(a, b, h):
+        seg = pj[row[p]:row[p + 1]]
+        k = np.searchsorted(seg, q)
+        if k >= len(seg) or seg[k] != q:
+            raise ValueError(f"contact ({p}, {q}) is not in the neighbour list")
+        hist[row[p] + k] = hh
+
+
+def springs_by_id(ids, row, pj, hist):
+    """Active springs as (id_i, id_j, hist) for saving a restartable state."""
+    nz = np.any(hist != 0.0, axis=1)
+    pi = np.repeat(np.arange(len(ids)), np.diff(row))
+    return ids[pi[nz]], ids[pj[nz]], hist[nz].copy()

@@ -32,10 +32,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .contact_law import sphere_sphere, stiffnesses
-from .integrator import kick_drift
-from .simulate import BLOCK, DEEP_OVERLAP, DONE, NONFINITE, REBUILD  # noqa: F401 (codes)
-from .timestep import _contact_rows
+from .contact_law import stiffnesses
+from .simulate import (BLOCK, DEEP_OVERLAP, DONE, NONFINITE, REBUILD,  # noqa: F401 (codes)
+                       add_reactions, integrate_grain, pair_contact)
 
 # how an axis of the cell deforms
 MODE_RATE = 0    # prescribed dL/dt (lvel), zero: a fixed side
@@ -71,33 +70,15 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
             dx = pos[j, 0] + shift[k, 0] * length[0] - xi
             dy = pos[j, 1] + shift[k, 1] * length[1] - yi
             dz = pos[j, 2] + shift[k, 2] * length[2] - zi
-            rs = ri + rad[j]
-            d2 = dx * dx + dy * dy + dz * dz
-            if d2 >= rs * rs:
-                for c in range(6):
-                    hist[k, c] = 0.0
-                    out[k, c] = 0.0
-                continue
-            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
-             fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
-                xi, yi, zi, xi + dx, yi + dy, zi + dz, ri, rad[j],
+            # the image of j moves with the affine field relative to i: + edot d
+            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz) = pair_contact(
+                k, hist, out, xi, yi, zi, xi + dx, yi + dy, zi + dz, ri, rad[j],
                 vel[i, 0], vel[i, 1], vel[i, 2],
                 vel[j, 0] + edot[0] * dx, vel[j, 1] + edot[1] * dy, vel[j, 2] + edot[2] * dz,
                 omg[i, 0], omg[i, 1], omg[i, 2], omg[j, 0], omg[j, 1], omg[j, 2],
-                hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
                 dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
-            hist[k, 0] = fsx
-            hist[k, 1] = fsy
-            hist[k, 2] = fsz
-            hist[k, 3] = mrx
-            hist[k, 4] = mry
-            hist[k, 5] = mrz
-            out[k, 0] = cfx
-            out[k, 1] = cfy
-            out[k, 2] = cfz
-            out[k, 3] = tjx
-            out[k, 4] = tjy
-            out[k, 5] = tjz
+            if not touch:
+                continue
             fx -= cfx
             fy -= cfy
             fz -= cfz
@@ -108,6 +89,7 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
             sy += cfy * dy
             sz += cfz * dz
             kn = stiffnesses(ri, rad[j], ec, alpha_s, alpha_r)[0]
+            d2 = dx * dx + dy * dy + dz * dz
             kx += kn * dx ** 4 / d2
             ky += kn * dy ** 4 / d2
             kz += kn * dz ** 4 / d2
@@ -142,20 +124,8 @@ def gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow
         omax = 0.0
         bad = -1
         for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
-            fx = frc[i, 0]
-            fy = frc[i, 1]
-            fz = frc[i, 2]
-            tx = trq[i, 0]
-            ty = trq[i, 1]
-            tz = trq[i, 2]
-            for q in range(trow[i], trow[i + 1]):
-                k = tlist[q]
-                fx += out[k, 0]
-                fy += out[k, 1]
-                fz += out[k, 2]
-                tx += out[k, 3]
-                ty += out[k, 4]
-                tz += out[k, 5]
+            fx, fy, fz, tx, ty, tz = add_reactions(i, out, trow, tlist, frc[i, 0], frc[i, 1],
+                                                   frc[i, 2], trq[i, 0], trq[i, 1], trq[i, 2])
             frc[i, 0] = fx
             frc[i, 1] = fy
             frc[i, 2] = fz
@@ -164,17 +134,10 @@ def gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow
             trq[i, 2] = tz
             if ovr[i] > omax:
                 omax = ovr[i]
-            im = inv_m[i]
-            ii = inv_i[i]
-            x, vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
-            pos[i, 0] = x * scale[0]
-            x, vel[i, 1] = kick_drift(pos[i, 1], vel[i, 1], fy, im, dt, damping)
-            pos[i, 1] = x * scale[1]
-            x, vel[i, 2] = kick_drift(pos[i, 2], vel[i, 2], fz, im, dt, damping)
-            pos[i, 2] = x * scale[2]
-            _, omg[i, 0] = kick_drift(0.0, omg[i, 0], tx, ii, dt, damping)
-            _, omg[i, 1] = kick_drift(0.0, omg[i, 1], ty, ii, dt, damping)
-            _, omg[i, 2] = kick_drift(0.0, omg[i, 2], tz, ii, dt, damping)
+            integrate_grain(i, pos, vel, omg, fx, fy, fz, tx, ty, tz, dt, damping, inv_m[i],
+                            inv_i[i])
+            for a in range(3):
+                pos[i, a] *= scale[a]  # the affine map of the cell's strain this step
             d2 = 0.0
             for a in range(3):
                 d2 += (pos[i, a] - since_build[a] * pos0[i, a]) ** 2
@@ -288,72 +251,3 @@ def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, row, pj, s
         if math.sqrt(dmax) + 0.5 * strain * (2.0 * r_max + skin) > 0.5 * skin:
             return REBUILD, step + 1
     return DONE, nsteps
-
-
-@njit(cache=True)
-def gershgorin_rows(rad, inv_m, inv_i, row, pj, shift, pos, length, ec, alpha_s, alpha_r,
-                    shear, rolling):
-    """Row sums (translation, rotation) of every grain over its touching image pairs: the
-    periodic counterpart of timestep.gershgorin_rows (same bound, no walls)."""
-    n = pos.shape[0]
-    ru = np.zeros(n)
-    rw = np.zeros(n)
-    for i in range(n):
-        for k in range(row[i], row[i + 1]):
-            j = pj[k]
-            d = 0.0
-            for a in range(3):
-                d += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
-            delta = rad[i] + rad[j] - math.sqrt(d)
-            if delta <= 0.0:
-                continue
-            kn, ks, kr = stiffnesses(rad[i], rad[j], ec, alpha_s, alpha_r)
-            ks = ks if shear else 0.0
-            kr = kr if rolling else 0.0
-            a_i = rad[i] - 0.5 * delta
-            a_j = rad[j] - 0.5 * delta
-            u, w = _contact_rows(a_i, a_j, inv_m[i], inv_m[j], inv_i[i], inv_i[j], kn, ks, kr)
-            ru[i] += u
-            rw[i] += w
-            u, w = _contact_rows(a_j, a_i, inv_m[j], inv_m[i], inv_i[j], inv_i[i], kn, ks, kr)
-            ru[j] += u
-            rw[j] += w
-    return ru, rw
-
-
-@njit(cache=True)
-def contacts(pos, rad, row, pj, shift, length, hist):
-    """Touching image pairs: (i, j, overlap, branch i->image of j (3), shear (3), rolling (3))."""
-    n = pos.shape[0]
-    cnt = 0
-    for i in range(n):
-        for k in range(row[i], row[i + 1]):
-            j = pj[k]
-            d2 = 0.0
-            for a in range(3):
-                d2 += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
-            if d2 < (rad[i] + rad[j]) ** 2:
-                cnt += 1
-    ci = np.empty(cnt, dtype=np.int64)
-    cj = np.empty(cnt, dtype=np.int64)
-    delta = np.empty(cnt)
-    branch = np.empty((cnt, 3))
-    shear = np.empty((cnt, 3))
-    roll = np.empty((cnt, 3))
-    q = 0
-    for i in range(n):
-        for k in range(row[i], row[i + 1]):
-            j = pj[k]
-            d2 = 0.0
-            for a in range(3):
-                d2 += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
-            if d2 < (rad[i] + rad[j]) ** 2:
-                ci[q] = i
-                cj[q] = j
-                delta[q] = rad[i] + rad[j] - math.sqrt(d2)
-                for a in range(3):
-                    branch[q, a] = pos[j, a] + shift[k, a] * length[a] - pos[i, a]
-                    shear[q, a] = hist[k, a]
-                    roll[q, a] = hist[k, 3 + a]
-                q += 1
-    return ci, cj, delta, branch, shear, roll

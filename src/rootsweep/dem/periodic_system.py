@@ -14,10 +14,15 @@ import numpy as np
 
 from . import periodic_cell as pc
 from .cell_list import transpose_pairs
-from .history import NHIST, carry_history
+from .diagnostics import image_contacts
+from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
 from .periodic import build_pairs_periodic, periodic_grid, wrap
-from .system import ConfigError, ContactLaw, InstabilityError, check_range
-from .timestep import a_priori_time_step
+from .system import ConfigError, ContactLaw, InstabilityError, Walls, check_range
+from .intruder import no_intruder
+from .timestep import a_priori_time_step, gershgorin_rows
+
+NO_WALLS = Walls.none()
+NO_INTRUDER = no_intruder()
 
 # rows of the cell array (periodic_cell.advance)
 C_LENGTH, C_BUILD, C_MODE, C_LVEL, C_TARGET, C_STRESS, C_STIFF = range(7)
@@ -118,9 +123,10 @@ class PeriodicSystem:
     # ------------------------------------------------------------------ time step
     def critical_time_step(self):
         law = self.law
-        ru, rw = pc.gershgorin_rows(self.rad, self.inv_m, self.inv_i, self.row, self.pj,
-                                    self.shift, self.pos, self.length, law.Ec, law.alpha_s,
-                                    law.alpha_r, law.tan_phi > 0.0, law.rolling)
+        ru, rw = gershgorin_rows(self.pos, self.rad, self.inv_m, self.inv_i, self.row,
+                                 self.pj, self.shift, self.length, 0.0, law.Ec, law.alpha_s,
+                                 law.alpha_r, law.tan_phi > 0.0, law.rolling, NO_WALLS.pos,
+                                 NO_WALLS.mode, NO_INTRUDER)
         top = max(ru.max(), rw.max()) if ru.size else 0.0
         return 2.0 / math.sqrt(top) if top > 0.0 else math.inf
 
@@ -186,24 +192,11 @@ class PeriodicSystem:
 
     def set_history(self, id_i, id_j, hist):
         """Set the springs of contacts given by original ids (for restarts)."""
-        where = np.empty(len(self.ids), dtype=np.int64)
-        where[self.ids] = np.arange(len(self.ids))
-        a, b = where[np.asarray(id_i)], where[np.asarray(id_j)]
-        h = np.array(hist, dtype=float)
-        swap = a > b
-        a, b = np.where(swap, b, a), np.where(swap, a, b)
-        h[swap] *= -1.0
-        for p, q, hh in zip(a, b, h):
-            seg = self.pj[self.row[p]:self.row[p + 1]]
-            k = np.searchsorted(seg, q)
-            if k >= len(seg) or seg[k] != q:
-                raise ValueError(f"contact ({p}, {q}) is not in the neighbour list")
-            self.hist[self.row[p] + k] = hh
+        set_springs_by_id(self.ids, self.row, self.pj, self.hist, id_i, id_j, hist)
 
     def history_pairs(self):
-        nz = np.any(self.hist != 0.0, axis=1)
-        pi = np.repeat(np.arange(self.n), np.diff(self.row))
-        return self.ids[pi[nz]], self.ids[self.pj[nz]], self.hist[nz].copy()
+        """Active springs as (id_i, id_j, hist) for saving a restartable state."""
+        return springs_by_id(self.ids, self.row, self.pj, self.hist)
 
     # ------------------------------------------------------------------ time loop
     def params(self):
@@ -271,9 +264,8 @@ class PeriodicSystem:
         """Touching image pairs as a dict of arrays (force on j from the current overlap
         and the stored shear spring)."""
         from .contact_law import stiffnesses
-        ci, cj, delta, branch, shear, roll = pc.contacts(self.pos, self.rad, self.row,
-                                                         self.pj, self.shift, self.length,
-                                                         self.hist)
+        ci, cj, delta, branch, shear, roll = image_contacts(
+            self.pos, self.rad, self.row, self.pj, self.shift, self.length, self.hist)
         law = self.law
         kn = stiffnesses(self.rad[ci], self.rad[cj], law.Ec, law.alpha_s, law.alpha_r)[0]
         normal = branch / np.linalg.norm(branch, axis=1)[:, None] if len(ci) else branch
@@ -292,8 +284,8 @@ class PeriodicSystem:
         return float(1.0 - np.sum(4.0 / 3.0 * math.pi * self.rad ** 3) / self.volume)
 
     def coordination_number(self):
-        ci = pc.contacts(self.pos, self.rad, self.row, self.pj, self.shift, self.length,
-                         self.hist)[0]
+        ci = image_contacts(self.pos, self.rad, self.row, self.pj, self.shift, self.length,
+                            self.hist)[0]
         return 2.0 * len(ci) / self.n
 
     def unbalanced_force_ratio(self):

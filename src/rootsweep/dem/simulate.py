@@ -95,6 +95,69 @@ def update_zone(pos, vel, omg, rad, inv_m, inv_i, frc, trq, frozen, intr, r_zone
                 omg[i, a] = 0.0
 
 
+@njit(cache=True, inline="always")
+def pair_contact(k, hist, out, xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vxj, vyj, vzj,
+                 wxi, wyi, wzi, wxj, wyj, wzj, dt, ec, alpha_s, alpha_r, tan_phi, eta_r,
+                 rolling):
+    """Pair k of the list, i at x_i and j at x_j: the contact law (eqs. 1-3) if the spheres
+    overlap, with its springs (hist[k]) and the reaction on j (out[k]: force, torque) stored;
+    apart, the contact has ended and slot k is cleared. Returns (touching, overlap, force on
+    j (3), torque on i (3))."""
+    dx = xj - xi
+    dy = yj - yi
+    dz = zj - zi
+    rs = ri + rj
+    if dx * dx + dy * dy + dz * dz >= rs * rs:
+        for c in range(6):
+            hist[k, c] = 0.0
+            out[k, c] = 0.0
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
+     fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
+        xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vxj, vyj, vzj,
+        wxi, wyi, wzi, wxj, wyj, wzj,
+        hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
+        dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+    hist[k, 0] = fsx
+    hist[k, 1] = fsy
+    hist[k, 2] = fsz
+    hist[k, 3] = mrx
+    hist[k, 4] = mry
+    hist[k, 5] = mrz
+    out[k, 0] = cfx
+    out[k, 1] = cfy
+    out[k, 2] = cfz
+    out[k, 3] = tjx
+    out[k, 4] = tjy
+    out[k, 5] = tjz
+    return touch, delta, cfx, cfy, cfz, tix, tiy, tiz
+
+
+@njit(cache=True, inline="always")
+def add_reactions(i, out, trow, tlist, fx, fy, fz, tx, ty, tz):
+    """Force and torque on i plus the reactions stored for it (ascending pair order)."""
+    for q in range(trow[i], trow[i + 1]):
+        k = tlist[q]
+        fx += out[k, 0]
+        fy += out[k, 1]
+        fz += out[k, 2]
+        tx += out[k, 3]
+        ty += out[k, 4]
+        tz += out[k, 5]
+    return fx, fy, fz, tx, ty, tz
+
+
+@njit(cache=True, inline="always")
+def integrate_grain(i, pos, vel, omg, fx, fy, fz, tx, ty, tz, dt, damping, im, ii):
+    """One kick-drift step of grain i (translation and spin)."""
+    pos[i, 0], vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
+    pos[i, 1], vel[i, 1] = kick_drift(pos[i, 1], vel[i, 1], fy, im, dt, damping)
+    pos[i, 2], vel[i, 2] = kick_drift(pos[i, 2], vel[i, 2], fz, im, dt, damping)
+    _, omg[i, 0] = kick_drift(0.0, omg[i, 0], tx, ii, dt, damping)
+    _, omg[i, 1] = kick_drift(0.0, omg[i, 1], ty, ii, dt, damping)
+    _, omg[i, 2] = kick_drift(0.0, omg[i, 2], tz, ii, dt, damping)
+
+
 @njit(cache=True, parallel=True)
 def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
                 dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake, v_wake):
@@ -139,35 +202,11 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
                 elif fi and _speed2(vel[j, 0], vel[j, 1], vel[j, 2], omg[j, 0], omg[j, 1],
                                     omg[j, 2], rad[j]) > v_wake2:
                     wake[i] = 1
-            dx = pos[j, 0] - xi
-            dy = pos[j, 1] - yi
-            dz = pos[j, 2] - zi
-            rs = ri + rad[j]
-            if dx * dx + dy * dy + dz * dz >= rs * rs:
-                # apart: the contact (if any) has ended, its springs vanish
-                for c in range(6):
-                    hist[k, c] = 0.0
-                    out[k, c] = 0.0
-                continue
-            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
-             fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
-                xi, yi, zi, pos[j, 0], pos[j, 1], pos[j, 2], ri, rad[j],
+            (touch, delta, cfx, cfy, cfz, tix, tiy, tiz) = pair_contact(
+                k, hist, out, xi, yi, zi, pos[j, 0], pos[j, 1], pos[j, 2], ri, rad[j],
                 vxi, vyi, vzi, vel[j, 0], vel[j, 1], vel[j, 2],
                 wxi, wyi, wzi, omg[j, 0], omg[j, 1], omg[j, 2],
-                hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
                 dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
-            hist[k, 0] = fsx
-            hist[k, 1] = fsy
-            hist[k, 2] = fsz
-            hist[k, 3] = mrx
-            hist[k, 4] = mry
-            hist[k, 5] = mrz
-            out[k, 0] = cfx
-            out[k, 1] = cfy
-            out[k, 2] = cfz
-            out[k, 3] = tjx
-            out[k, 4] = tjy
-            out[k, 5] = tjz
             if touch:
                 fx -= cfx
                 fy -= cfy
@@ -219,16 +258,9 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
             ty = trq[i, 1]
             tz = trq[i, 2]
             still = zone and frozen[i] != 0
-            for q in range(trow[i], trow[i + 1]):
-                if still:
-                    break
-                k = tlist[q]
-                fx += out[k, 0]
-                fy += out[k, 1]
-                fz += out[k, 2]
-                tx += out[k, 3]
-                ty += out[k, 4]
-                tz += out[k, 5]
+            if not still:
+                fx, fy, fz, tx, ty, tz = add_reactions(i, out, trow, tlist, fx, fy, fz, tx,
+                                                       ty, tz)
             ri = rad[i]
             if ovr[i] > omax:
                 omax = ovr[i]
@@ -297,14 +329,8 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                     frozen[i] = 0
                     wake[i] = 0
                 continue
-            im = inv_m[i]
-            ii = inv_i[i]
-            pos[i, 0], vel[i, 0] = kick_drift(pos[i, 0], vel[i, 0], fx, im, dt, damping)
-            pos[i, 1], vel[i, 1] = kick_drift(pos[i, 1], vel[i, 1], fy, im, dt, damping)
-            pos[i, 2], vel[i, 2] = kick_drift(pos[i, 2], vel[i, 2], fz, im, dt, damping)
-            _, omg[i, 0] = kick_drift(0.0, omg[i, 0], tx, ii, dt, damping)
-            _, omg[i, 1] = kick_drift(0.0, omg[i, 1], ty, ii, dt, damping)
-            _, omg[i, 2] = kick_drift(0.0, omg[i, 2], tz, ii, dt, damping)
+            integrate_grain(i, pos, vel, omg, fx, fy, fz, tx, ty, tz, dt, damping, inv_m[i],
+                            inv_i[i])
             dx = pos[i, 0] - pos0[i, 0]
             dy = pos[i, 1] - pos0[i, 1]
             dz = pos[i, 2] - pos0[i, 2]

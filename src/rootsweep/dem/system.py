@@ -12,7 +12,7 @@ import numpy as np
 
 from . import simulate
 from .cell_list import build_pairs, cell_grid, cell_order, transpose_pairs
-from .history import NHIST, carry_history
+from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
 from .intruder import A_SHAFT_FZ, A_TIP_FZ, I_K, NACC, SLOT, empty_springs, no_intruder, padded
 from .timestep import a_priori_time_step, critical_time_step
 from .walls import ABSENT, FIXED, SERVO
@@ -376,19 +376,7 @@ class System:
 
     def set_history(self, id_i, id_j, hist):
         """Set the springs of contacts given by original ids (for restarts)."""
-        where = np.empty(len(self.ids), dtype=np.int64)
-        where[self.ids] = np.arange(len(self.ids))
-        a, b = where[np.asarray(id_i)], where[np.asarray(id_j)]
-        h = np.array(hist, dtype=float)
-        swap = a > b
-        a, b = np.where(swap, b, a), np.where(swap, a, b)
-        h[swap] *= -1.0
-        for p, q, hh in zip(a, b, h):
-            seg = self.pj[self.row[p]:self.row[p + 1]]
-            k = np.searchsorted(seg, q)
-            if k >= len(seg) or seg[k] != q:
-                raise ValueError(f"contact ({p}, {q}) is not in the neighbour list")
-            self.hist[self.row[p] + k] = hh
+        set_springs_by_id(self.ids, self.row, self.pj, self.hist, id_i, id_j, hist)
 
     # ------------------------------------------------------------------ time loop
     def params(self):
@@ -538,6 +526,4 @@ class System:
 
     def history_pairs(self):
         """Active springs as (id_i, id_j, hist) for saving a restartable state."""
-        nz = np.any(self.hist != 0.0, axis=1)
-        pi = np.repeat(np.arange(self.n), np.diff(self.row))
-        return self.ids[pi[nz]], self.ids[self.pj[nz]], self.hist[nz].copy()
+        return springs_by_id(self.ids, self.row, self.pj, self.hist)

@@ -42,10 +42,34 @@ def _contact_rows(a_i, a_j, wi, wj, ui, uj, kn, ks, kr):
     return row_u, row_w
 
 
+@njit(cache=True, inline="always")
+def pair_rows(ru, rw, i, j, d, margin, rad, inv_m, inv_i, ec, alpha_s, alpha_r, shear,
+              rolling):
+    """Add the rows of the pair (i, j) at centre distance d (gap < margin) to ru, rw."""
+    gap = d - rad[i] - rad[j]
+    if gap >= margin:
+        return
+    delta = max(-gap, 0.0)
+    kn, ks, kr = stiffnesses(rad[i], rad[j], ec, alpha_s, alpha_r)
+    if not shear:
+        ks = 0.0
+    if not rolling:
+        kr = 0.0
+    a_i = rad[i] - 0.5 * delta
+    a_j = rad[j] - 0.5 * delta
+    u, w = _contact_rows(a_i, a_j, inv_m[i], inv_m[j], inv_i[i], inv_i[j], kn, ks, kr)
+    ru[i] += u
+    rw[i] += w
+    u, w = _contact_rows(a_j, a_i, inv_m[j], inv_m[i], inv_i[j], inv_i[i], kn, ks, kr)
+    ru[j] += u
+    rw[j] += w
+
+
 @njit(cache=True)
-def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_r,
-                    shear, rolling, wall_pos, wall_mode, intr):
-    """Row sums (translation, rotation) of every particle over pairs with gap < margin."""
+def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, shift, length, margin, ec, alpha_s,
+                    alpha_r, shear, rolling, wall_pos, wall_mode, intr):
+    """Row sums (translation, rotation) of every particle over pairs with gap < margin;
+    pair k joins i to the image x_j + shift[k] L of j (periodic.py; zeros without images)."""
     n = pos.shape[0]
     ru = np.zeros(n)
     rw = np.zeros(n)
@@ -54,25 +78,9 @@ def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, margin, ec, alpha_s, alpha_
             j = pj[k]
             d = 0.0
             for a in range(3):
-                d += (pos[j, a] - pos[i, a]) ** 2
-            d = math.sqrt(d)
-            gap = d - rad[i] - rad[j]
-            if gap >= margin:
-                continue
-            delta = max(-gap, 0.0)
-            kn, ks, kr = stiffnesses(rad[i], rad[j], ec, alpha_s, alpha_r)
-            if not shear:
-                ks = 0.0
-            if not rolling:
-                kr = 0.0
-            a_i = rad[i] - 0.5 * delta
-            a_j = rad[j] - 0.5 * delta
-            u, w = _contact_rows(a_i, a_j, inv_m[i], inv_m[j], inv_i[i], inv_i[j], kn, ks, kr)
-            ru[i] += u
-            rw[i] += w
-            u, w = _contact_rows(a_j, a_i, inv_m[j], inv_m[i], inv_i[j], inv_i[i], kn, ks, kr)
-            ru[j] += u
-            rw[j] += w
+                d += (pos[j, a] + shift[k, a] * length[a] - pos[i, a]) ** 2
+            pair_rows(ru, rw, i, j, math.sqrt(d), margin, rad, inv_m, inv_i, ec, alpha_s,
+                      alpha_r, shear, rolling)
         for w in range(6):
             if wall_mode[w] == ABSENT:
                 continue
@@ -117,7 +125,8 @@ def critical_time_step(system, margin=0.0):
     degree of freedom that limits it ('rotation' or 'translation')."""
     law = system.law
     ru, rw = gershgorin_rows(system.pos, system.rad, system.inv_m, system.inv_i, system.row,
-                             system.pj, margin, law.Ec, law.alpha_s, law.alpha_r,
+                             system.pj, np.zeros((len(system.pj), 3), dtype=np.int64),
+                             np.zeros(3), margin, law.Ec, law.alpha_s, law.alpha_r,
                              law.tan_phi > 0.0, system.rolling, system.walls.pos,
                              system.walls.mode, system.intr)
     mu = ru.max() if ru.size else 0.0

@@ -85,8 +85,10 @@ def fig6_force_pressure(sweep_path, out):
              (ds.attrs.get("pile_pressure_40deg", np.nan),
               r"pile theory, 40$^\circ$ (Meyerhof table)", "#e03131", ":")]
     phi = ds.attrs.get("friction_angle_deg", np.nan)
+    where = ds.attrs.get("friction_angle_boundary", "")
+    where = f" ({where} triaxial, peak)" if where and where != "none" else ""
     lines.append((ds.attrs.get("pile_pressure_measured_phi", np.nan),
-                  f"pile theory, our $\\varphi$ = {phi:.1f}$^\\circ$", "#f08c00", "--"))
+                  f"pile theory, our $\\varphi$ = {phi:.1f}$^\\circ${where}", "#f08c00", "--"))
     for q, label, colour, ls in lines:
         if np.isfinite(q):
             ax_p.axhline(q * 1e-6, color=colour, ls=ls, lw=1.2, label=label)
