@@ -6,6 +6,8 @@
     python rs_side.py iso        IN.npz OUT.json STEPS EVERY STRAIN MOVE_STEPS
     python rs_side.py push       IN.npz OUT.json DEPTH EVERY VELOCITY SPACING SAFETY
     python rs_side.py triaxial   IN.npz OUT.json TIME_STEP SAFETY MAX_STRAIN EVERY
+    python rs_side.py peri-export GRAINS POROSITY SEED OUT.npz   # periodic compaction -> npz
+    python rs_side.py peritriax  IN.npz OUT.json SAFETY MAX_STRAIN EVERY
 
 Every scene starts from the exported state only: positions, radii, walls (fixed), zero
 velocities and spins, no springs; the same file is read by yade_side.py. Threads: set
@@ -185,6 +187,58 @@ def triaxial(npz, out, time_step, safety, max_strain, every):
     json.dump(r, open(out, "w"), indent=1)
 
 
+def peri_export(grains, porosity, seed, out):
+    """Compact a periodic cell (scenes/periodic_triaxial.py, the default profile's sample
+    section at this porosity and seed) and export it as an npz: positions (id order),
+    radii, cell sides, the law, dt, damping, pressure."""
+    from rootsweep import config as cfgmod
+    from rootsweep.scenes.periodic_triaxial import compact_periodic
+    smp = cfgmod.validate({"sample": {"D50": 1e-3, "D_chamber": 0.012, "porosity": porosity,
+                                      "seed": seed}})["sample"]
+    s, info_ = compact_periodic(smp, grains)
+    law = s.law
+    np.savez(out, pos=s.by_id("pos"), rad=s.by_id("rad"), cell=s.length.copy(),
+             density=s.density, damping=s.damping, dt=s.dt, Ec=law.Ec, alpha_s=law.alpha_s,
+             alpha_r=law.alpha_r, phi_c_deg=law.phi_c_deg, eta_r=law.eta_r, safety=s.safety,
+             D50=smp["D50"], pressure=smp["pressure"], porosity=s.porosity(),
+             compaction_seconds=info_["wall_seconds"])
+    print(f"{out}: {s.n} grains, porosity {s.porosity():.4f}, cell {s.length}")
+
+
+def peritriax(npz, out, safety, max_strain, every):
+    """The periodic triaxial test (scenes/periodic_triaxial.py) from the exported state (zero
+    velocities, no springs): first, untimed, the three sides servo-held at sigma3 until
+    each stress is within 1 % of it (the springs are rebuilt), then the lateral sides held
+    at sigma3 and z shortened at I = 1e-3; dt = safety x the Gershgorin step."""
+    from rootsweep.dem.periodic_system import PeriodicSystem
+    from rootsweep.dem.system import ContactLaw
+    from rootsweep.scenes.periodic_triaxial import run_triaxial_periodic
+    z = np.load(npz)
+    law = ContactLaw(Ec=float(z["Ec"]), alpha_s=float(z["alpha_s"]),
+                     alpha_r=float(z["alpha_r"]), phi_c_deg=float(z["phi_c_deg"]),
+                     eta_r=float(z["eta_r"]))
+    s = PeriodicSystem(z["pos"], z["rad"], z["cell"], density=float(z["density"]), law=law,
+                       damping=float(z["damping"]), safety=safety)
+    sigma3 = float(z["pressure"])
+    s.servo(sigma3)
+    pre = 0
+    while pre < 50000:
+        s.run(100)
+        pre += 100
+        if np.max(np.abs(s.stress - sigma3)) < 0.01 * sigma3:
+            break
+    steps0 = s.steps
+    load = loadavg()
+    res = run_triaxial_periodic(s, sigma3, float(z["D50"]), 1e-3, max_strain, every)
+    rec = res["records"]
+    rec["steps"] = np.asarray(rec["steps"]) - steps0
+    r = dict(info(), particles=s.n, steps=int(s.steps - steps0), pre_steps=pre, dt_start=s.dt,
+             dt_end=s.dt, time_step="gershgorin", safety=safety,
+             wall_s=float(res["wall_seconds"]), loadavg=load, strain_rate=res["strain_rate"],
+             spectral_solves=0, records={k: np.asarray(v).tolist() for k, v in rec.items()})
+    json.dump(r, open(out, "w"), indent=1)
+
+
 if __name__ == "__main__":
     cmd, args = sys.argv[1], sys.argv[2:]
     if cmd == "export":
@@ -200,5 +254,9 @@ if __name__ == "__main__":
              float(args[6]))
     elif cmd == "triaxial":
         triaxial(args[0], args[1], args[2], float(args[3]), float(args[4]), int(args[5]))
+    elif cmd == "peri-export":
+        peri_export(int(args[0]), float(args[1]), int(args[2]), args[3])
+    elif cmd == "peritriax":
+        peritriax(args[0], args[1], float(args[2]), float(args[3]), int(args[4]))
     else:
         raise SystemExit(__doc__)

@@ -4,6 +4,7 @@
 #   iso        IN OUT STEPS EVERY STRAIN MOVE_STEPS
 #   push       IN OUT RS_PUSH.json NFACETS DEDUP(0/1)
 #   triaxial   IN OUT SAFETY MAX_STRAIN EVERY INERTIAL_NUMBER
+#   peritriax  IN OUT SAFETY MAX_STRAIN EVERY INERTIAL_NUMBER   (periodic cell, no walls)
 # The scene is built from the same npz as rs_side.py: positions, radii, six fixed walls,
 # zero velocities and spins, no springs. Parameter mapping: see README.md.
 import json
@@ -366,12 +367,72 @@ def run_triaxial(safety, max_strain, every, inertial):
                 strain_rate=rate, wall_s=time.perf_counter() - t0, loadavg=load, records=rec)
 
 
+def run_peritriax(safety, max_strain, every, inertial):
+    """Drained triaxial test in a periodic cell as rootsweep's scenes/periodic_triaxial.py:
+    Yade's PeriTriaxController holds the x and y stresses at sigma3 (stressMask 3) and
+    shortens z at the strain rate of I = inertial; dt = safety x the P-wave step. First,
+    untimed, all three sides stress-controlled until each is within 1 % of sigma3
+    (pre_steps). Stresses from utils.getStress (Love-Weber over the cell, tension
+    positive in Yade: signs flipped); strains from the cell's sides."""
+    from yade import utils
+    O.periodic = True
+    O.cell.setBox(*[float(x) for x in z["cell"]])
+    mg, mw, mf = materials()
+    grains(mg)
+    sigma3 = float(z["pressure"])
+    rate = inertial / (float(z["D50"]) * math.sqrt(RHO / sigma3))
+    ctrl = PeriTriaxController(goal=(-sigma3, -sigma3, -sigma3), stressMask=7,
+                               maxStrainRate=(10 * rate, 10 * rate, 10 * rate),
+                               dynCell=False, globUpdate=1, relStressTol=1e-3,
+                               maxUnbalanced=1e-2, label="ctrl")
+    engines(before_newton=(ctrl,))
+    O.dt = safety * PWaveTimeStep()
+
+    def stresses():
+        t = utils.getStress()
+        return -t[0, 0], -t[1, 1], -t[2, 2]
+
+    pre = 0
+    while pre < 50000:
+        O.run(100, True)
+        pre += 100
+        if max(abs(x - sigma3) for x in stresses()) < 0.01 * sigma3:
+            break
+    size = lambda: np.array([O.cell.hSize[a, a] for a in range(3)])  # noqa: E731
+    l0 = size()
+    ctrl.stressMask = 3
+    # z: a strain goal beyond the test (log strain from refSize), reached at `rate`
+    ctrl.goal = (-sigma3, -sigma3, math.log(1.0 - max_strain) - 0.1)
+    ctrl.maxStrainRate = (10 * rate, 10 * rate, rate)
+    it0 = O.iter
+    rec = {k: [] for k in ("axial_strain", "volumetric_strain", "sigma1", "sigma3", "steps")}
+    load = loadavg()
+    t0 = time.perf_counter()
+    while True:
+        O.run(every, True)
+        l = size()
+        sx, sy, sz = stresses()
+        rec["axial_strain"].append(float((l0[2] - l[2]) / l0[2]))
+        rec["volumetric_strain"].append(float(1.0 - np.prod(l) / np.prod(l0)))
+        rec["sigma1"].append(float(sz))
+        rec["sigma3"].append(float(0.5 * (sx + sy)))
+        rec["steps"].append(int(O.iter - it0))
+        if rec["axial_strain"][-1] >= max_strain:
+            break
+    return dict(info(), particles=N, steps=int(O.iter - it0), pre_steps=pre, dt=O.dt,
+                safety=safety, strain_rate=rate, wall_s=time.perf_counter() - t0,
+                loadavg=load, records=rec)
+
+
 if mode == "throughput":
     res = run_throughput(int(sys.argv[4]), int(sys.argv[5]))
 elif mode == "iso":
     res = run_iso(int(sys.argv[4]), int(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7]))
 elif mode == "push":
     res = run_push(sys.argv[4], int(sys.argv[5]), int(sys.argv[6]))
+elif mode == "peritriax":
+    res = run_peritriax(float(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6]),
+                        float(sys.argv[7]))
 elif mode == "triaxial":
     res = run_triaxial(float(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6]),
                        float(sys.argv[7]))

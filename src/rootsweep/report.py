@@ -99,10 +99,15 @@ def headline_rows(attrs):
                  agree_relative(q40, paper.PILE_PRESSURE_40DEG)))
     qphi = a.get("pile_pressure_measured_phi", math.nan)
     pl, r = a.get("largest_ratio_mean_pressure", math.nan), a.get("largest_ratio", math.nan)
-    rows.append((f"growth pressure at the largest ratio ({_fmt(r)}) vs pile theory at our φ",
+    phi = a.get("friction_angle_deg", math.nan)
+    qcs = a.get("pile_pressure_critical_state_phi", math.nan)
+    cs = f"; at the critical-state {_fmt(a.get('critical_state_angle_deg'), 3)}°: " \
+         f"{_fmt(qcs / 1e6)} MPa" if _finite(qcs) else ""
+    rows.append((f"growth pressure at the largest ratio ({_fmt(r)}) vs pile theory at our φ "
+                 f"(peak, {_triaxial_basis(a, '')})",
                  "triangles tend to the 17.75 MPa line",
                  f"{_fmt(pl / 1e6)} ± {_fmt(a.get('largest_ratio_sem_pressure', math.nan) / 1e6)}"
-                 f" MPa vs q(φ) = {_fmt(qphi / 1e6)} MPa",
+                 f" MPa vs q({_fmt(phi, 3)}°) = {_fmt(qphi / 1e6)} MPa{cs}",
                  agree_relative(pl, qphi)))
     for ratio, ref in paper.REDUCTION_PERCENT.items():
         key = f"reduction_percent_{ratio:g}"

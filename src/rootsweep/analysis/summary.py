@@ -215,7 +215,10 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         pile_Nq_max_40deg=pile_theory.nq_max(40.0),
         pile_pressure_40deg=pile_theory.pile_pressure(40.0, a),
         pile_Nq_max_measured_phi=pile_theory.nq_max(phi),
-        pile_pressure_measured_phi=pile_theory.pile_pressure(phi, a))
+        pile_pressure_measured_phi=pile_theory.pile_pressure(phi, a),
+        # the same line at the critical-state angle (large strains), for comparison only
+        pile_pressure_critical_state_phi=pile_theory.pile_pressure(
+            attrs["critical_state_angle_deg"], a))
     ok = np.isfinite(g["mean_pressure"].values)
     if ok.any():
         k = int(np.flatnonzero(ok)[-1])
