@@ -252,12 +252,22 @@ def _penetrate(args):
         bar.set_postfix_str(f"depth {rec['depth'][-1] * 1e3:.2f} mm; tip force "
                             f"{rec['tip_force'][-1]:.3g} N; shaft {rec['shaft_force'][-1]:.3g} N")
 
+    from .scenes.checkpoint import checkpoint_path, run_key
+    ckpt = checkpoint_path(args.out)
+    key = run_key(packing_config=str(src.attrs["config"]), packing_steps=int(src.attrs["steps"]),
+                  packing_time=float(src.attrs["time"]), penetration=pen,
+                  ratio=float(args.ratio), depth=float(depth))
     r = penetrate(s, d50, pen["mode"], pen["velocity"], depth, pen["record_every"],
                   pen["walls"], float(src.attrs["pressure_target"]), progress,
                   pen["representation"], pen["chain_spacing"], pen["safety"],
                   pen["density_scale"], pen["inertial_bound"], pen["active_zone"],
-                  stop_rule=rule, check_every=check_every, time_step=pen["time_step"])
+                  stop_rule=rule, check_every=check_every, time_step=pen["time_step"],
+                  checkpoint=ckpt, checkpoint_every=pen["checkpoint_every"],
+                  checkpoint_key=key)
     bar.close()
+    s = r["system"]
+    if r["resumed"]:
+        print(f"resumed from the checkpoint {ckpt}")
     rec = r["records"]
     nt = len(rec["time"])
     ds = xr.Dataset({
@@ -298,6 +308,7 @@ def _penetrate(args):
         active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
         refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)
     store.write(ds, args.out)
+    ckpt.unlink(missing_ok=True)  # the run is complete: its checkpoint is spent
     p = r["pressure"]
     tail = p[-max(1, len(p) // 5):]
     print(f"{args.out}: {pen['mode']} at D_root/D50 = {args.ratio:g}: travelled "

@@ -99,60 +99,10 @@ def density_scale_for(velocity, d_root, d50, density, pressure, target, max_scal
     return s
 
 
-def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
-              walls="fixed", pressure=1e5, progress=None, representation="analytic",
-              chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
-              active_zone=None, stop_rule=None, check_every=10, time_step=None):
-    """Drive the intruder of a System (compacted around it) down, at most by `depth`.
-
-    Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
-    series is tested every `check_every` records and the run stops as soon as it passes
-    (stop_reason 'steady'); otherwise, or if it never passes, it stops at `depth`
-    (stop_reason 'max_travel'). The run returns raw series only: the steady start, mean,
-    SEM and verdict are the analysis' (analysis/runs.py), which may apply other thresholds.
-
-    representation: 'analytic' (cone + cylinder) or 'sphere_chain' (the paper's shaft of
-    spheres of diameter D_root at spacing chain_spacing x D_root; the springs of the
-    grain-shaft contacts start afresh, and dt is lowered if the chain's stiffer contacts
-    need it). Returns a dict of time series and summary numbers.
-
-    Scale levers (issue 6): safety sets dt = safety x the critical step of the network at the
-    start (None: keep the packing's dt); time_step 'gershgorin' (the bound, dt then kept) or
-    'spectral' (2 / sqrt(lambda_max), followed through the run, with the packing's safety
-    when safety is None; None: the packing's kind); density_scale multiplies every grain's
-    mass and inertia (dt grows as its square root) and is admitted only while the inertial number of
-    the scaled run stays below inertial_bound. active_zone (dict: per_root, per_d50,
-    freeze_fraction, wake_fraction, every, or None) freezes the grains far from the tip
-    (see dem/simulate.py); the fraction frozen is recorded."""
-    s = system
-    if s.intr[I_ACTIVE] == 0.0:
-        raise ConfigError("the packing has no intruder: compact it with sample.intruder set")
-    if mode not in ("growth", "push"):
-        raise ConfigError(f"penetration.mode = {mode!r}: allowed 'growth' or 'push'")
-    if not (velocity > 0):
-        raise ConfigError(f"penetration.velocity = {velocity}: must be > 0 m/s")
-    if active_zone and walls != "fixed":
-        raise ConfigError(
-            f"penetration.active_zone needs penetration.walls = 'fixed' (got {walls!r}): a "
-            f"frozen grain does not follow a servo wall, which would then press on rigid "
-            f"grains")
-    d_root = 2.0 * s.intr[I_R]
-    z0 = float(s.intr[I_ZTIP])
-    wp = s.walls.pos
-    gap0 = float(z0 - wp[4])  # wp is the live wall array: servo walls move during the run
-    if not (wp[0] < s.intr[1] < wp[1] and wp[2] < s.intr[2] < wp[3] and wp[4] < z0 < wp[5]):
-        raise ConfigError("the intruder tip lies outside the chamber")
-    if depth is None:
-        raise ConfigError("penetration depth not given")
-    if not (0.0 < depth < z0 - wp[4]):
-        raise ConfigError(f"penetration depth = {depth:.4g} m must lie in (0, "
-                          f"{z0 - wp[4]:.4g}) m, the distance from the tip to the bottom wall")
-    if representation not in REPRESENTATIONS:
-        raise ConfigError(f"penetration.representation = {representation!r}: allowed "
-                          f"{', '.join(REPRESENTATIONS)}")
-    if representation == "sphere_chain" and not (0.0 < chain_spacing <= 0.5):
-        raise ConfigError(f"penetration.chain_spacing = {chain_spacing}: must lie in (0, 0.5] "
-                          f"(a fraction of D_root)")
+def _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation, chain_spacing,
+            safety, density_scale, inertial_bound, active_zone, time_step):
+    """The run's kinematics, mass scaling, time step, intruder representation, active zone
+    and chamber walls (penetrate's settings, applied to the system once)."""
     s.intr[I_VTIP] = -velocity
     s.intr[I_VSHAFT] = 0.0 if mode == "growth" else -velocity
     if not (density_scale > 0):
@@ -207,18 +157,91 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         s.set_active_zone(None, 0, 0, 0)
     set_chamber_walls(s, walls, pressure)
     s.walls.mode[:] = np.where(s.walls.mode == 1, 1, FIXED)
+
+
+def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
+              walls="fixed", pressure=1e5, progress=None, representation="analytic",
+              chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
+              active_zone=None, stop_rule=None, check_every=10, time_step=None,
+              checkpoint=None, checkpoint_every=0, checkpoint_key=""):
+    """Drive the intruder of a System (compacted around it) down, at most by `depth`.
+
+    Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
+    series is tested every `check_every` records and the run stops as soon as it passes
+    (stop_reason 'steady'); otherwise, or if it never passes, it stops at `depth`
+    (stop_reason 'max_travel'). The run returns raw series only: the steady start, mean,
+    SEM and verdict are the analysis' (analysis/runs.py), which may apply other thresholds.
+
+    representation: 'analytic' (cone + cylinder) or 'sphere_chain' (the paper's shaft of
+    spheres of diameter D_root at spacing chain_spacing x D_root; the springs of the
+    grain-shaft contacts start afresh, and dt is lowered if the chain's stiffer contacts
+    need it). Returns a dict of time series and summary numbers.
+
+    Scale levers (issue 6): safety sets dt = safety x the critical step of the network at the
+    start (None: keep the packing's dt); time_step 'gershgorin' (the bound, dt then kept) or
+    'spectral' (2 / sqrt(lambda_max), followed through the run, with the packing's safety
+    when safety is None; None: the packing's kind); density_scale multiplies every grain's
+    mass and inertia (dt grows as its square root) and is admitted only while the inertial number of
+    the scaled run stays below inertial_bound. active_zone (dict: per_root, per_d50,
+    freeze_fraction, wake_fraction, every, or None) freezes the grains far from the tip
+    (see dem/simulate.py); the fraction frozen is recorded.
+
+    Checkpoints (scenes/checkpoint.py): with `checkpoint` (a path) the run's state is written
+    there every `checkpoint_every` records; a run started with a checkpoint of the same
+    `checkpoint_key` resumes from it (the system passed in is then replaced by the stored
+    one: the result's "system") and ends bit for bit as the uninterrupted run."""
+    s = system
+    if s.intr[I_ACTIVE] == 0.0:
+        raise ConfigError("the packing has no intruder: compact it with sample.intruder set")
+    if mode not in ("growth", "push"):
+        raise ConfigError(f"penetration.mode = {mode!r}: allowed 'growth' or 'push'")
+    if not (velocity > 0):
+        raise ConfigError(f"penetration.velocity = {velocity}: must be > 0 m/s")
+    if active_zone and walls != "fixed":
+        raise ConfigError(
+            f"penetration.active_zone needs penetration.walls = 'fixed' (got {walls!r}): a "
+            f"frozen grain does not follow a servo wall, which would then press on rigid "
+            f"grains")
+    d_root = 2.0 * s.intr[I_R]
+    z0 = float(s.intr[I_ZTIP])
+    wp = s.walls.pos
+    gap0 = float(z0 - wp[4])  # wp is the live wall array: servo walls move during the run
+    if not (wp[0] < s.intr[1] < wp[1] and wp[2] < s.intr[2] < wp[3] and wp[4] < z0 < wp[5]):
+        raise ConfigError("the intruder tip lies outside the chamber")
+    if depth is None:
+        raise ConfigError("penetration depth not given")
+    if not (0.0 < depth < z0 - wp[4]):
+        raise ConfigError(f"penetration depth = {depth:.4g} m must lie in (0, "
+                          f"{z0 - wp[4]:.4g}) m, the distance from the tip to the bottom wall")
+    if representation not in REPRESENTATIONS:
+        raise ConfigError(f"penetration.representation = {representation!r}: allowed "
+                          f"{', '.join(REPRESENTATIONS)}")
+    if representation == "sphere_chain" and not (0.0 < chain_spacing <= 0.5):
+        raise ConfigError(f"penetration.chain_spacing = {chain_spacing}: must lie in (0, 0.5] "
+                          f"(a fraction of D_root)")
+    resumed = None
+    if checkpoint is not None and checkpoint_every > 0:
+        from . import checkpoint as ck
+        resumed = ck.load(checkpoint, checkpoint_key, s.max_overlap)
     area = math.pi * d_root ** 2 / 4.0
-    nsteps_total = int(math.ceil(depth / (velocity * s.dt)))
-    rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
-                           "shaft_contacts", "kinetic_energy", "max_overlap", "frozen_fraction")}
-    rec["wall_stress"] = []
-    tip_forces, tip_time = [], []
-    t0 = time.perf_counter()
-    steps0, time0 = s.steps, s.time
-    done = 0
+    if resumed is None:
+        _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation,
+                chain_spacing, safety, density_scale, inertial_bound, active_zone, time_step)
+        loop = dict(nsteps_total=int(math.ceil(depth / (velocity * s.dt))), done=0,
+                    steps0=s.steps, time0=s.time, dt_now=s.dt, wall_before=0.0,
+                    z0=z0, gap0=gap0, density_scale=density_scale)
+        rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
+                               "shaft_contacts", "kinetic_energy", "max_overlap",
+                               "frozen_fraction", "wall_stress")}
+        tip_forces, tip_time = [], []
+    else:
+        s, loop, rec, tip_forces, tip_time = resumed
+    z0, gap0 = loop["z0"], loop["gap0"]
+    nsteps_total, done, dt_now = loop["nsteps_total"], loop["done"], loop["dt_now"]
+    steps0, time0 = loop["steps0"], loop["time0"]
+    t0 = time.perf_counter() - loop["wall_before"]
     stop_reason = "max_travel"
     s.pressure_context = dict(d_root=d_root, d50=d50, area=area, mode=mode)
-    dt_now = s.dt
     while done < nsteps_total:
         k = min(record_every, nsteps_total - done)
         s.acc[:] = 0.0
@@ -245,6 +268,10 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         if progress is not None:
             progress(s, rec, nsteps_total, done)
         nrec = len(rec["time"])
+        if checkpoint is not None and checkpoint_every > 0 and nrec % checkpoint_every == 0:
+            loop.update(nsteps_total=nsteps_total, done=done, dt_now=dt_now,
+                        wall_before=time.perf_counter() - t0)
+            ck.save(checkpoint, s, checkpoint_key, loop, rec, tip_forces, tip_time)
         if stop_rule is not None and nrec % check_every == 0:
             force = np.asarray(rec["tip_force"])
             if mode == "push":
@@ -264,10 +291,10 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         records=rec, pressure=force / area, tip_pressure=tip / area,
         total_pressure=total / area, tip_contact_force=tip_forces,
         tip_contact_record=tip_time, stop_reason=stop_reason, max_travel=float(depth),
-        tip_start_gap=gap0,
+        tip_start_gap=gap0, system=s, resumed=resumed is not None,
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
-        representation=representation, dt=s.dt, density_scale=density_scale,
+        representation=representation, dt=s.dt, density_scale=loop["density_scale"],
         safety=s.safety, active_zone=bool(active_zone),
         mean_frozen_fraction=float(rec["frozen_fraction"].mean()),
         inertial_number=inertial_number(velocity, d_root, d50, s.density, pressure))

@@ -121,6 +121,7 @@ properties:
           min_records: {type: integer, minimum: 3, default: 20}
           batches: {type: integer, minimum: 3, default: 10}
       record_every: {type: integer, minimum: 1, default: 200}
+      checkpoint_every: {type: integer, minimum: 0, default: 200, description: "records between checkpoints (<out>.ckpt; a killed run resumes from the last one bit for bit, scenes/checkpoint.py); 0: none"}
       active_zone:
         description: "freeze grains far from the tip (dem/simulate.py): grains farther than max(per_root D_root, per_d50 D50) from the apex and slower than freeze_fraction x velocity stop being integrated; they wake when a neighbour is faster than wake_fraction x velocity, when they touch the intruder, or when the tip comes near (checked every `every` steps); null: every grain integrated"
         type: [object, "null"]

@@ -1,0 +1,104 @@
+"""Checkpoints (scenes/checkpoint.py, issue 12): a penetration killed with SIGKILL and run
+again resumes from its last checkpoint and writes the same series, bit for bit, as the run
+that was never interrupted; a checkpoint of other settings is not resumed."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from rootsweep import config as cfgmod
+from rootsweep import packing, store
+from rootsweep.scenes.sample import compact
+
+SERIES = ("depth", "tip_force", "shaft_force", "pressure", "tip_contacts", "shaft_contacts",
+          "kinetic_energy", "max_overlap", "wall_stress", "frozen_fraction",
+          "tip_contact_force", "tip_contact_record", "time")
+
+
+@pytest.fixture(scope="module")
+def intruder_packing(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ckpt")
+    cfg = cfgmod.validate({"sample": {
+        "D_chamber": 0.006, "H_chamber": 0.010, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
+        "intruder": {"ratio": 2.0, "tip_height": 0.006},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
+    s, _ = compact(cfg["sample"])
+    import json
+    attrs = dict(config=json.dumps(cfg), D50=1e-3, D_chamber=0.006, H_chamber=0.010,
+                 pressure_target=1e5, porosity_target=0.45)
+    path = d / "packing.h5"
+    store.write(packing.to_dataset(s, attrs), path)
+    return path
+
+
+def _config(path, every, velocity=2.0):
+    path.write_text(yaml.safe_dump({"penetration": {
+        "velocity": velocity, "record_every": 20, "walls": "lateral_servo",
+        "time_step": "spectral", "safety": 0.8, "max_overlap": 0.75,
+        "density_scale": 4.0, "inertial_bound": 1.0, "checkpoint_every": every,
+        "max_travel": {"per_root": 0.6, "per_d50": 10.0, "bottom_margin_root": 0.5,
+                       "bottom_margin_d50": 2.0}}}))
+    return path
+
+
+def _argv(pk, cfg, out):
+    return [sys.executable, "-m", "rootsweep.cli", "penetrate", "--packing", str(pk),
+            "--config", str(cfg), "--ratio", "2", "--out", str(out)]
+
+
+def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    ref = tmp_path / "ref.h5"
+    subprocess.run(_argv(intruder_packing, _config(tmp_path / "c0.yaml", 0), ref), env=env,
+                   check=True, capture_output=True)
+    out = tmp_path / "run.h5"
+    ckpt = tmp_path / "run.h5.ckpt"
+    cfg = _config(tmp_path / "c1.yaml", 5)
+    p = subprocess.Popen(_argv(intruder_packing, cfg, out), env=env,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = None
+    t_end = time.monotonic() + 300
+    while time.monotonic() < t_end and p.poll() is None:
+        if ckpt.exists():
+            if first is None:
+                first = ckpt.stat().st_mtime_ns
+            elif ckpt.stat().st_mtime_ns != first:
+                break  # a second checkpoint: the run is well under way
+        time.sleep(0.05)
+    assert p.poll() is None, "the run ended before it could be killed: lengthen it"
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    assert ckpt.exists() and not out.exists()
+    done = store.read(ckpt).sizes["record"]
+    r = subprocess.run(_argv(intruder_packing, cfg, out), env=env, check=True,
+                       capture_output=True, text=True)
+    assert "resumed from the checkpoint" in r.stdout
+    assert not ckpt.exists()  # spent once the result is written
+    a, b = store.read(ref), store.read(out)
+    assert a.sizes["time"] == b.sizes["time"] > done > 0
+    for name in SERIES:
+        assert np.array_equal(a[name].values, b[name].values), name
+    assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["dt"] == b.attrs["dt"]
+
+
+def test_checkpoint_of_other_settings_is_not_resumed(intruder_packing, tmp_path):
+    """A checkpoint left by a run at another velocity: the new run starts afresh."""
+    from rootsweep.scenes import checkpoint as ck
+    from rootsweep.scenes.penetration import penetrate
+    s = packing.from_dataset(store.read(intruder_packing), max_overlap=0.75)
+    path = tmp_path / "x.h5.ckpt"
+    r = penetrate(s, 1e-3, "growth", 2.0, 0.4e-3, 20, "lateral_servo", 1e5,
+                  checkpoint=path, checkpoint_every=2, checkpoint_key="velocity 2")
+    assert path.exists() and not r["resumed"]
+    assert ck.load(path, "velocity 3", 0.75) is None
+    s2 = packing.from_dataset(store.read(intruder_packing), max_overlap=0.75)
+    r2 = penetrate(s2, 1e-3, "growth", 3.0, 0.4e-3, 20, "lateral_servo", 1e5,
+                   checkpoint=path, checkpoint_every=2, checkpoint_key="velocity 3")
+    assert not r2["resumed"] and r2["system"] is s2
