@@ -90,6 +90,10 @@ def test_size_series_groups_sizes_and_takes_seed_errors(tmp_path):
     assert math.isnan(ds["peak_sem"].values[j])
     back = store.read(tmp_path / "sizes.h5")
     assert back.sizes["case"] == 3
+    from rootsweep.analysis.triaxial import size_table
+    rows = size_table(ds).strip().splitlines()
+    assert len(rows) == 2 + 3
+    assert f"{np.mean(peaks):.2f} +/- {np.std(peaks, ddof=1) / math.sqrt(3):.2f}" in rows[2]
 
 
 def test_triaxial_figures_write_png(tmp_path):

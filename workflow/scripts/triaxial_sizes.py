@@ -1,7 +1,7 @@
 """Snakemake script: the triaxial_sizes tests -> results/analysis/triaxial_sizes.h5 and its
 figures (angles against sample size; the curves of the largest sample of each kind)."""
 from rootsweep.smk import as_list, logged
-from rootsweep.analysis.triaxial import size_series
+from rootsweep.analysis.triaxial import size_series, size_table
 from rootsweep import plots
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
@@ -15,6 +15,7 @@ with logged(sm) as log:
                                        ds["critical_state_sem"].values):
         log.info("%s, target porosity %g, %d grains, %d packings: peak %.2f +/- %.2f deg, "
                  "critical state %.2f +/- %.2f deg", b, p, n, k, m, e, c, ce)
+    log.info("table (README):\n%s", size_table(ds))
     plots.fig_triaxial_sizes(sm.output.sizes, sm.output.figure)
     # the curves: the first packing of the largest sample of each (boundary, porosity)
     best = {}

@@ -144,3 +144,27 @@ def _size_class(all_sizes, n):
     """The smallest size within 25 % of n (tests of one nominal size share it)."""
     near = [m for m in all_sizes if abs(m - n) <= 0.25 * n]
     return min(near)
+
+
+def size_table(ds, paper_deg=38.1):
+    """The size series as a markdown table (README): boundary, grains, packings, porosity
+    reached, peak, critical-state and dilatancy angles (mean +/- standard error over the
+    packings), against the paper's angle."""
+    def pm(m, e, digits=2):
+        return f"{m:.{digits}f}" + (f" +/- {e:.{digits}f}" if np.isfinite(e) else "")
+    lines = ["| boundary | target porosity | grains | packings | porosity reached | peak phi "
+             "[deg] | critical-state phi, 15-20 % [deg] | largest dilatancy [deg] | paper |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    order = np.lexsort((ds["grains"].values, ds["porosity_target"].values,
+                        ds["boundary"].values))
+    for k in order:
+        lines.append(
+            f"| {ds['boundary'].values[k]} | {float(ds['porosity_target'].values[k]):g} | "
+            f"{int(round(float(ds['grains'].values[k]))):,} | "
+            f"{int(ds['packings'].values[k])} | "
+            f"{pm(ds['porosity_mean'].values[k], ds['porosity_sem'].values[k], 3)} | "
+            f"{pm(ds['peak_mean'].values[k], ds['peak_sem'].values[k])} | "
+            f"{pm(ds['critical_state_mean'].values[k], ds['critical_state_sem'].values[k])} | "
+            f"{pm(ds['dilatancy_mean'].values[k], ds['dilatancy_sem'].values[k], 1)} | "
+            f"{paper_deg} |")
+    return "\n".join(lines) + "\n"
