@@ -31,6 +31,8 @@ FIGURE_CAPTIONS = {
     "fig8": "Fig. 8: pressure vs depth, growth vs push, D_root/D50 = 0.1 and 6.8",
     "speed": "Wall time and particle-steps/s of the runs",
     "speed_vs_error": "Speed against error of the model reductions",
+    "triaxial": "Triaxial tests: stress ratio and volumetric strain against axial strain, "
+                "periodic cell (the pile line's angle) and rigid-wall box",
 }
 
 

@@ -12,7 +12,7 @@ run, no sensitivity runs, ...) leaves that curve out and says so on the panel.
     fig_speed(sweep_path, out)                 wall time and particle-steps/s of the runs
     fig_triaxial(triaxial_paths, out)          stress ratio, volumetric strain vs axial strain
     fig_triaxial_sizes(sizes_path, out)        friction angles against sample size
-    make_all(sweep_path, run_paths, packing_path, out_dir)    all of them, standard names
+    make_all(sweep_path, run_paths, packing_path, out_dir, triaxial_paths=())   all of them
 """
 
 from .fig5 import fig5_sensitivity
@@ -33,9 +33,10 @@ FIGURE_NAMES = {
 }
 
 
-def make_all(sweep_path, run_paths, packing_path, out_dir):
+def make_all(sweep_path, run_paths, packing_path, out_dir, triaxial_paths=()):
     """Every figure under out_dir with its standard name; returns {key: (png, pdf)}.
-    packing_path may be None (Fig. 7 is then skipped)."""
+    packing_path may be None (Fig. 7 is then skipped); without triaxial_paths the triaxial
+    figure says so on its panel."""
     from pathlib import Path
     out_dir = Path(out_dir)
     made = {
@@ -44,6 +45,7 @@ def make_all(sweep_path, run_paths, packing_path, out_dir):
         "fig8": fig8_growth_vs_push(run_paths, out_dir / FIGURE_NAMES["fig8"],
                                     sweep_path=sweep_path),
         "speed": fig_speed(sweep_path, out_dir / FIGURE_NAMES["speed"]),
+        "triaxial": fig_triaxial(list(triaxial_paths), out_dir / FIGURE_NAMES["triaxial"]),
     }
     if packing_path is not None:
         made["fig7"] = fig7_contact_forces(packing_path, out_dir / FIGURE_NAMES["fig7"],
