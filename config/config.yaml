@@ -59,14 +59,14 @@ triaxial:
   # the pile-theory line's friction angle: a periodic cell (no walls) of this many grains
   # at the sample's porosity (README, "The soil's friction angle")
   periodic_grains: 8000
-# `snakemake -j2 triaxial_sizes` (its own target, about 60 minutes): sample-size series
-# of both boundary types; rigid boxes of 12.5 / 19.8 / 31.4 D50 hold about 2,000 / 8,000
-# / 32,000 grains at porosity 0.41
+# `snakemake -j2 triaxial_sizes` (its own target, about 60 minutes on 2 cores): the
+# friction angle against sample size; rigid boxes of 12.5 / 19.8 / 31.4 D50 hold about
+# 2,000 / 8,000 / 32,000 grains at porosity 0.41
 triaxial_sizes:
-  grains: [2000, 8000, 32000]
-  seeds: [3, 2, 1]
-  porosities: [0.39, 0.41]
-  chamber_per_d50: [12.5, 19.8, 31.4]
+  periodic:
+    - {porosity: 0.39, grains: [2000, 8000, 32000], seeds: [3, 2, 1]}
+    - {porosity: 0.41, grains: [2000, 8000], seeds: [3, 1]}
+  walls: {chamber_per_d50: [12.5, 19.8, 31.4], seeds: [3, 2, 1]}
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:

@@ -59,11 +59,26 @@ properties:
     additionalProperties: false
     description: "`snakemake -j2 triaxial_sizes`: the friction angle against sample size for both boundary types"
     properties:
-      grains: {type: array, items: {type: integer, minimum: 100}, description: "periodic cells of these many grains"}
-      seeds: {type: array, items: {type: integer, minimum: 1}, description: "packings per size (same length as grains)"}
-      porosities: {type: array, items: {type: number, exclusiveMinimum: 0.26, exclusiveMaximum: 0.6}, description: "periodic target porosities"}
-      chamber_per_d50: {type: array, items: {type: number, minimum: 3}, description: "rigid-wall boxes (at sample.porosity), same length as grains"}
-    required: [grains, seeds, porosities, chamber_per_d50]
+      periodic:
+        type: array
+        description: "periodic cells: per target porosity, the sizes and the packings (seeds) of each"
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            porosity: {type: number, exclusiveMinimum: 0.26, exclusiveMaximum: 0.6}
+            grains: {type: array, items: {type: integer, minimum: 100}}
+            seeds: {type: array, items: {type: integer, minimum: 1}, description: "packings per size (same length as grains)"}
+          required: [porosity, grains, seeds]
+      walls:
+        type: object
+        additionalProperties: false
+        description: "rigid-wall boxes at sample.porosity"
+        properties:
+          chamber_per_d50: {type: array, items: {type: number, minimum: 3}}
+          seeds: {type: array, items: {type: integer, minimum: 1}, description: "packings per box (same length)"}
+        required: [chamber_per_d50, seeds]
+    required: [periodic, walls]
   analysis:
     type: object
     additionalProperties: false

@@ -35,10 +35,9 @@ triaxial:
   chamber_per_d50: 7
   periodic_grains: 300
 triaxial_sizes:
-  grains: [200, 300]
-  seeds: [1, 1]
-  porosities: [0.44]
-  chamber_per_d50: [6, 7]
+  periodic:
+    - {porosity: 0.44, grains: [200, 300], seeds: [1, 1]}
+  walls: {chamber_per_d50: [6, 7], seeds: [1, 1]}
 analysis:
   force_ratios: [0.05, 3.0]
 bench:

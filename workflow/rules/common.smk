@@ -135,18 +135,24 @@ TRIAX_PERIODIC = periodic_triaxial_path(config["triaxial"].get("periodic_grains"
 
 
 def triaxial_size_runs():
-    """The triaxial_sizes target's tests: periodic cells (every porosity, size, seed) and
-    rigid-wall boxes (sample.porosity) of about the same sizes."""
+    """The triaxial_sizes target's tests: periodic cells (per porosity: sizes and seeds)
+    and rigid-wall boxes (sample.porosity) of about the same sizes."""
     ts = config.get("triaxial_sizes")
     if not ts:
         return []
-    if not (len(ts["grains"]) == len(ts["seeds"]) == len(ts["chamber_per_d50"])):
-        raise ValueError("triaxial_sizes: grains, seeds and chamber_per_d50 must have the "
-                         "same length (one entry per sample size)")
-    out = [periodic_triaxial_path(n, p, k) for p in ts["porosities"]
-           for n, m in zip(ts["grains"], ts["seeds"]) for k in range(m)]
+    out = []
+    for entry in ts["periodic"]:
+        if len(entry["grains"]) != len(entry["seeds"]):
+            raise ValueError("triaxial_sizes.periodic: grains and seeds must have the same "
+                             "length (packings per size)")
+        out += [periodic_triaxial_path(n, entry["porosity"], k)
+                for n, m in zip(entry["grains"], entry["seeds"]) for k in range(m)]
+    w = ts["walls"]
+    if len(w["chamber_per_d50"]) != len(w["seeds"]):
+        raise ValueError("triaxial_sizes.walls: chamber_per_d50 and seeds must have the same "
+                         "length (packings per box)")
     out += [f"results/triaxial/plain_c{fmt(c)}_seed{k}.h5"
-            for c, m in zip(ts["chamber_per_d50"], ts["seeds"]) for k in range(m)]
+            for c, m in zip(w["chamber_per_d50"], w["seeds"]) for k in range(m)]
     return out
 
 
