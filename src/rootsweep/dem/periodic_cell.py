@@ -28,13 +28,14 @@ per-block partials reduced serially in a fixed order.
 """
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit, prange
 
 from .contact_law import stiffnesses
 from .simulate import (BLOCK, DEEP_OVERLAP, DONE, NONFINITE, REBUILD,  # noqa: F401 (codes)
-                       add_reactions, integrate_grain, pair_contact)
+                       Particles, add_reactions, integrate_grain, pair_contact)
 
 # how an axis of the cell deforms
 MODE_RATE = 0    # prescribed dL/dt (lvel), zero: a fixed side
@@ -172,21 +173,29 @@ def cell_strain_step(sig, stiff, length, mode, lvel, target, gain, max_step, dt)
     return de
 
 
+#: the periodic loop's pair list (simulate.PairList with the image shifts) and parameters
+PeriodicPairs = namedtuple("PeriodicPairs", "row pj shift hist out trow tlist")
+PeriodicParams = namedtuple("PeriodicParams", "dt ec alpha_s alpha_r tan_phi eta_r rolling "
+                                              "damping skin max_overlap gain max_strain_step "
+                                              "r_max")
+
+
 @njit(cache=True)
-def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, row, pj, shift, hist,
-            out, trow, tlist, cell, params, rolling, info):
+def advance(nsteps, particles, pairs, cell, prm, info):
     """Run up to nsteps steps. Returns (status, steps done).
 
-    cell: (7, 3) rows length, length at the build, mode, lvel, target, stress, stiffness
-    (the last two: Love-Weber diagonal and servo stiffness of the last step). params: dt,
-    ec, alpha_s, alpha_r, tan_phi, eta_r, damping, skin, max_overlap, gain, max_strain_step,
-    r_max. info: [0] largest overlap ratio, [1] first non-finite grain (or -1), [2] the
-    fluctuation since the build (squared)."""
+    particles: simulate.Particles (frozen and wake unused); pairs: PeriodicPairs; cell: (7, 3)
+    rows length, length at the build, mode, lvel, target, stress, stiffness (the last two:
+    Love-Weber diagonal and servo stiffness of the last step); prm: PeriodicParams. info:
+    [0] largest overlap ratio, [1] first non-finite grain (or -1), [2] the fluctuation since
+    the build (squared), [3:6] the cell's strain rate of the last step."""
+    pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, _, _ = particles
+    row, pj, shift, hist, out, trow, tlist = pairs
     n = pos.shape[0]
-    dt, ec, alpha_s, alpha_r, tan_phi, eta_r = (params[0], params[1], params[2], params[3],
-                                                params[4], params[5])
-    damping, skin, max_ov, gain, max_step, r_max = (params[6], params[7], params[8],
-                                                    params[9], params[10], params[11])
+    dt, ec, alpha_s, alpha_r, tan_phi, eta_r = (prm.dt, prm.ec, prm.alpha_s, prm.alpha_r,
+                                                prm.tan_phi, prm.eta_r)
+    rolling, damping, skin, max_ov = prm.rolling, prm.damping, prm.skin, prm.max_overlap
+    gain, max_step, r_max = prm.gain, prm.max_strain_step, prm.r_max
     length = cell[0]
     build = cell[1]
     mode = cell[2]

@@ -22,6 +22,7 @@ from .intruder import no_intruder
 from .timestep import a_priori_time_step, gershgorin_rows
 
 NO_WALLS = Walls.none()
+NO_FLAGS = np.zeros(0, dtype=np.int8)  # the active zone's flags: no zone in a periodic cell
 NO_INTRUDER = no_intruder()
 
 # rows of the cell array (periodic_cell.advance)
@@ -200,10 +201,14 @@ class PeriodicSystem:
 
     # ------------------------------------------------------------------ time loop
     def params(self):
+        """The step's parameters (periodic_cell.PeriodicParams)."""
         law = self.law
-        return np.array([self.dt, law.Ec, law.alpha_s, law.alpha_r, law.tan_phi, law.eta_r,
-                         self.damping, self.skin, self.max_overlap, self.servo_gain,
-                         self.max_strain_step, float(self.rad.max())])
+        return pc.PeriodicParams(
+            dt=float(self.dt), ec=float(law.Ec), alpha_s=float(law.alpha_s),
+            alpha_r=float(law.alpha_r), tan_phi=float(law.tan_phi), eta_r=float(law.eta_r),
+            rolling=bool(law.rolling), damping=float(self.damping), skin=float(self.skin),
+            max_overlap=float(self.max_overlap), gain=float(self.servo_gain),
+            max_strain_step=float(self.max_strain_step), r_max=float(self.rad.max()))
 
     def run(self, nsteps):
         """Advance nsteps steps (compiled), rebuilding the neighbour list when needed."""
@@ -212,11 +217,13 @@ class PeriodicSystem:
         params = self.params()
         done = 0
         while done < nsteps:
-            status, k = pc.advance(nsteps - done, self.pos, self.vel, self.omg, self.rad,
-                                   self.inv_m, self.inv_i, self.pos0, self.frc, self.trq,
-                                   self.row, self.pj, self.shift, self.hist, self.out,
-                                   self.trow, self.tlist, self.cell, params,
-                                   self.law.rolling, self.info)
+            status, k = pc.advance(
+                nsteps - done,
+                pc.Particles(self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
+                             self.pos0, self.frc, self.trq, NO_FLAGS, NO_FLAGS),
+                pc.PeriodicPairs(self.row, self.pj, self.shift, self.hist, self.out,
+                                 self.trow, self.tlist),
+                self.cell, params, self.info)
             done += k
             self.steps += k
             self.time += k * self.dt

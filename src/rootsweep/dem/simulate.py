@@ -20,19 +20,20 @@ the loop:
   neighbour rebuild for a fixed wall that no grain can reach before the next rebuild (every
   grain's gap at the build >= skin / 2, and no grain moves farther than skin / 2 between
   builds);
-* active zone (``P_ZONE_EVERY > 0``, scenes with an intruder): a grain farther than
-  ``P_ZONE_R`` from the tip apex whose speed (|v| + |omega| r) is below ``P_V_FREEZE`` is
+* active zone (``Params.zone_every > 0``, scenes with an intruder): a grain farther than
+  ``Params.zone_r`` from the tip apex whose speed (|v| + |omega| r) is below ``Params.v_freeze`` is
   frozen (if the speed its net force would add before the next check is below
-  ``P_V_FREEZE`` too): its velocity and spin are set to zero and it is no longer integrated. A pair of
+  ``v_freeze`` too): its velocity and spin are set to zero and it is no longer integrated. A pair of
   two frozen grains is skipped (no relative motion: its springs and force stay as they
   are, and nobody integrates that force); a pair with one moving grain is computed as
   usual, so moving grains see frozen ones as rigid grains. A frozen grain wakes (is
   integrated again from the next step) when a listed neighbour moves faster than
-  ``P_V_WAKE``, when it touches the intruder, or when the tip comes within ``P_ZONE_R``
-  (zone check every ``P_ZONE_EVERY`` steps).
+  ``Params.v_wake``, when it touches the intruder, or when the tip comes within ``zone_r``
+  (zone check every ``zone_every`` steps).
 """
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit, prange
@@ -53,10 +54,17 @@ NONFINITE = 2
 DEEP_OVERLAP = 3
 CHAIN_SLOTS = 4  # a grain touched more intruder parts than it has spring slots
 
-# layout of the parameter vector
-P_DT, P_EC, P_ALPHA_S, P_ALPHA_R, P_TAN_PHI, P_ETA_R, P_DAMPING, P_SKIN, P_MAX_OVERLAP, \
-    P_SERVO_GAIN, P_SERVO_MAX_STEP, P_ZONE_EVERY, P_ZONE_R, P_V_FREEZE, P_V_WAKE = range(15)
-NPARAM = 15
+#: the state the compiled loop reads and writes, named (issue 15: no bare indices, and two
+#: arrays swapped by a caller no longer compile into a silent bug)
+Particles = namedtuple("Particles", "pos vel omg rad inv_m inv_i pos0 frc trq frozen wake")
+PairList = namedtuple("PairList", "row pj hist out trow tlist")  # half list, springs, reactions
+WallState = namedtuple("WallState", "pos vel mode on target force stiffness")
+IntruderState = namedtuple("IntruderState", "params springs acc")  # intruder.py layout
+#: the step's parameters: the law (Table I), damping, the Verlet skin, the overlap bound,
+#: the wall servo, the active zone (zone_every = 0: off)
+Params = namedtuple("Params", "dt ec alpha_s alpha_r tan_phi eta_r rolling damping skin "
+                              "max_overlap servo_gain servo_max_step zone_every zone_r "
+                              "v_freeze v_wake")
 
 
 @njit(cache=True, inline="always")
@@ -349,35 +357,38 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
 
 
 @njit(cache=True)
-def advance(nsteps, pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq,
-            row, pj, hist, out, trow, tlist,
-            wall_pos, wall_vel, wall_mode, wall_on, wall_target, wall_force, wall_stiff,
-            params, rolling, info, intr, ihist, acc, frozen, wake):
+def advance(nsteps, particles, pairs, walls, prm, intruder, info):
     """Run up to nsteps steps. Returns (status, steps done).
 
-    info receives: [0] largest overlap / radius seen in the last step, [1] index of the
-    first non-finite particle (or -1), [2] largest squared displacement since the build.
-    acc[:NACC] accumulates the intruder's reactions summed over steps, acc[NACC] the
-    number of steps summed (the caller resets it). info[3] counts the steps since the last
-    active-zone check (carried across calls).
+    particles, pairs, walls, intruder: the named state (Particles, PairList, WallState,
+    IntruderState); prm: Params. info receives: [0] largest overlap / radius seen in the
+    last step, [1] index of the first non-finite particle (or -1), [2] largest squared
+    displacement since the build, [3] the steps since the last active-zone check (carried
+    across calls). intruder.acc[:NACC] accumulates the intruder's reactions summed over
+    steps, acc[NACC] the number of steps summed (the caller resets it).
     """
+    pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, frozen, wake = particles
+    row, pj, hist, out, trow, tlist = pairs
+    wall_pos, wall_vel, wall_mode, wall_on, wall_target, wall_force, wall_stiff = walls
+    intr, ihist, acc = intruder
     n = pos.shape[0]
-    dt = params[P_DT]
-    ec = params[P_EC]
-    alpha_s = params[P_ALPHA_S]
-    alpha_r = params[P_ALPHA_R]
-    tan_phi = params[P_TAN_PHI]
-    eta_r = params[P_ETA_R]
-    damping = params[P_DAMPING]
-    half_skin2 = (0.5 * params[P_SKIN]) ** 2
-    max_ov = params[P_MAX_OVERLAP]
-    gain = params[P_SERVO_GAIN]
-    max_step = params[P_SERVO_MAX_STEP]
-    zone_every = int(params[P_ZONE_EVERY])
+    dt = prm.dt
+    ec = prm.ec
+    alpha_s = prm.alpha_s
+    alpha_r = prm.alpha_r
+    tan_phi = prm.tan_phi
+    eta_r = prm.eta_r
+    rolling = prm.rolling
+    damping = prm.damping
+    half_skin2 = (0.5 * prm.skin) ** 2
+    max_ov = prm.max_overlap
+    gain = prm.servo_gain
+    max_step = prm.servo_max_step
+    zone_every = prm.zone_every
     zone = zone_every > 0 and intr[I_ACTIVE] != 0.0
-    r_zone = params[P_ZONE_R]
-    v_freeze = params[P_V_FREEZE]
-    v_wake = params[P_V_WAKE]
+    r_zone = prm.zone_r
+    v_freeze = prm.v_freeze
+    v_wake = prm.v_wake
     nb = (n + BLOCK - 1) // BLOCK
     b_wf = np.zeros((nb, 6))
     b_wk = np.zeros((nb, 6))

@@ -380,25 +380,16 @@ class System:
 
     # ------------------------------------------------------------------ time loop
     def params(self):
-        p = np.zeros(simulate.NPARAM)
-        p[simulate.P_DT] = self.dt
-        p[simulate.P_EC] = self.law.Ec
-        p[simulate.P_ALPHA_S] = self.law.alpha_s
-        p[simulate.P_ALPHA_R] = self.law.alpha_r
-        p[simulate.P_TAN_PHI] = self.law.tan_phi
-        p[simulate.P_ETA_R] = self.law.eta_r
-        p[simulate.P_DAMPING] = self.damping
-        p[simulate.P_SKIN] = self.skin
-        p[simulate.P_MAX_OVERLAP] = self.max_overlap
-        p[simulate.P_SERVO_GAIN] = self.servo_gain
-        p[simulate.P_SERVO_MAX_STEP] = self.servo_max_step
-        if self.zone is not None:
-            r, vf, vw, every = self.zone
-            p[simulate.P_ZONE_EVERY] = every
-            p[simulate.P_ZONE_R] = r
-            p[simulate.P_V_FREEZE] = vf
-            p[simulate.P_V_WAKE] = vw
-        return p
+        """The step's parameters (simulate.Params)."""
+        law = self.law
+        r, vf, vw, every = self.zone if self.zone is not None else (0.0, 0.0, 0.0, 0)
+        return simulate.Params(
+            dt=float(self.dt), ec=float(law.Ec), alpha_s=float(law.alpha_s),
+            alpha_r=float(law.alpha_r), tan_phi=float(law.tan_phi), eta_r=float(law.eta_r),
+            rolling=bool(self.rolling), damping=float(self.damping), skin=float(self.skin),
+            max_overlap=float(self.max_overlap), servo_gain=float(self.servo_gain),
+            servo_max_step=float(self.servo_max_step), zone_every=int(every),
+            zone_r=float(r), v_freeze=float(vf), v_wake=float(vw))
 
     def run(self, nsteps):
         """Advance nsteps steps (compiled), rebuilding the neighbour list when needed."""
@@ -414,11 +405,15 @@ class System:
                 due = int(self.spectral_state[2]) + SPECTRAL_EVERY - self.steps
                 chunk = min(chunk, max(due, 1))
             status, k = simulate.advance(
-                chunk, self.pos, self.vel, self.omg, self.rad, self.inv_m, self.inv_i,
-                self.pos0, self.frc, self.trq, self.row, self.pj, self.hist, self.out,
-                self.trow, self.tlist, w.pos, w.vel, w.mode, self.wall_on, w.target, w.force,
-                w.stiffness, params, self.rolling, self.info, self.intr, self.ihist, self.acc,
-                self.frozen, self.wake)
+                chunk,
+                simulate.Particles(self.pos, self.vel, self.omg, self.rad, self.inv_m,
+                                   self.inv_i, self.pos0, self.frc, self.trq, self.frozen,
+                                   self.wake),
+                simulate.PairList(self.row, self.pj, self.hist, self.out, self.trow,
+                                  self.tlist),
+                simulate.WallState(w.pos, w.vel, w.mode, self.wall_on, w.target, w.force,
+                                   w.stiffness),
+                params, simulate.IntruderState(self.intr, self.ihist, self.acc), self.info)
             done += k
             self.steps += k
             self.time += k * self.dt
