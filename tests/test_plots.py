@@ -202,3 +202,18 @@ def test_workflow_script_failure_is_logged(tmp_path):
                        init_globals={"snakemake": sm})
     assert "failed" in (tmp_path / "a.log").read_text()
     assert not (tmp_path / "s.h5").exists()
+
+
+def test_pile_line_beyond_the_table_is_said_not_extrapolated():
+    """A peak angle above Meyerhof's table (45 deg): no q, the row says beyond the table
+    and gives the table's top as the bound; the rows name the triaxial test's boundary."""
+    a = {"friction_angle_deg": 46.1, "pile_pressure_measured_phi": math.nan,
+         "pile_table_max_deg": 45.0, "pile_pressure_table_max": 46.5e6,
+         "friction_angle_boundary": "periodic", "friction_angle_grains": 8000,
+         "friction_angle_porosity": 0.404, "critical_state_angle_deg": 38.5,
+         "pile_pressure_critical_state_phi": 12.6e6, "largest_ratio_mean_pressure": 1.6e6}
+    row = next(r for r in headline_rows(a) if r[0].startswith("growth pressure at the largest"))
+    assert "beyond Meyerhof's table (20-45°): above 46.5 MPa" in row[2]
+    assert "critical-state 38.5°: 12.6 MPa" in row[2]
+    assert "periodic, 8,000 grains, porosity 0.404" in row[0]
+    assert row[3].startswith("not comparable")

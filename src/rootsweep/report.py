@@ -105,12 +105,18 @@ def headline_rows(attrs):
     qcs = a.get("pile_pressure_critical_state_phi", math.nan)
     cs = f"; at the critical-state {_fmt(a.get('critical_state_angle_deg'), 3)}°: " \
          f"{_fmt(qcs / 1e6)} MPa" if _finite(qcs) else ""
+    top = a.get("pile_table_max_deg", 45.0)
+    if _finite(phi) and not _finite(qphi) and phi > top:
+        qtxt = (f"q({_fmt(phi, 3)}°) beyond Meyerhof's table (20-{top:g}°): above "
+                f"{_fmt(a.get('pile_pressure_table_max', math.nan) / 1e6)} MPa")
+    else:
+        qtxt = f"q({_fmt(phi, 3)}°) = {_fmt(qphi / 1e6)} MPa"
     rows.append((f"growth pressure at the largest ratio ({_fmt(r)}) vs pile theory at our φ "
                  f"(peak, {_triaxial_basis(a, '')})",
                  "triangles tend to the 17.75 MPa line",
                  f"{_fmt(pl / 1e6)} ± {_fmt(a.get('largest_ratio_sem_pressure', math.nan) / 1e6)}"
-                 f" MPa vs q({_fmt(phi, 3)}°) = {_fmt(qphi / 1e6)} MPa{cs}",
-                 agree_relative(pl, qphi)))
+                 f" MPa vs {qtxt}{cs}",
+                 agree_relative(pl, qphi) if _finite(qphi) else "not comparable (angle beyond the table)"))
     for ratio, ref in paper.REDUCTION_PERCENT.items():
         key = f"reduction_percent_{ratio:g}"
         v, se = a.get(key, math.nan), a.get(key + "_sem", math.nan)

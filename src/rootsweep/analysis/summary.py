@@ -218,7 +218,10 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         pile_pressure_measured_phi=pile_theory.pile_pressure(phi, a),
         # the same line at the critical-state angle (large strains), for comparison only
         pile_pressure_critical_state_phi=pile_theory.pile_pressure(
-            attrs["critical_state_angle_deg"], a))
+            attrs["critical_state_angle_deg"], a),
+        # the table's range: beyond it the line is NaN (no extrapolation), above q(45 deg)
+        pile_table_max_deg=float(max(pile_theory.MEYERHOF_NQ_MAX)),
+        pile_pressure_table_max=pile_theory.pile_pressure(max(pile_theory.MEYERHOF_NQ_MAX), a))
     ok = np.isfinite(g["mean_pressure"].values)
     if ok.any():
         k = int(np.flatnonzero(ok)[-1])

@@ -89,9 +89,17 @@ def fig6_force_pressure(sweep_path, out):
     where = f" ({where} triaxial, peak)" if where and where != "none" else ""
     lines.append((ds.attrs.get("pile_pressure_measured_phi", np.nan),
                   f"pile theory, our $\\varphi$ = {phi:.1f}$^\\circ${where}", "#f08c00", "--"))
+    phi_cs = ds.attrs.get("critical_state_angle_deg", np.nan)
+    lines.append((ds.attrs.get("pile_pressure_critical_state_phi", np.nan),
+                  f"pile theory, our critical-state $\\varphi$ = {phi_cs:.1f}$^\\circ$",
+                  "#f08c00", ":"))
     for q, label, colour, ls in lines:
         if np.isfinite(q):
             ax_p.axhline(q * 1e-6, color=colour, ls=ls, lw=1.2, label=label)
+    top = ds.attrs.get("pile_table_max_deg", 45.0)
+    if np.isfinite(phi) and phi > top:
+        ax_p.plot([], [], " ", label=f"(peak $\\varphi$ = {phi:.1f}$^\\circ$: beyond Meyerhof's "
+                                     f"table, 20-{top:g}$^\\circ$)")
     if not drawn:
         note(ax_p, "no runs")
     ax_p.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.27), ncol=1)
