@@ -42,6 +42,16 @@ MODE_RATE = 0    # prescribed dL/dt (lvel), zero: a fixed side
 MODE_STRESS = 1  # stress servo to target[a]
 
 
+@njit(cache=True, inline="always")
+def _store(frc, trq, i, fx, fy, fz, tx, ty, tz):
+    frc[i, 0] = fx
+    frc[i, 1] = fy
+    frc[i, 2] = fz
+    trq[i, 0] = tx
+    trq[i, 1] = ty
+    trq[i, 2] = tz
+
+
 @njit(cache=True, parallel=True)
 def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc, trq, ovr,
                 srow, dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
@@ -97,12 +107,7 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
             rmin = ri if ri < rad[j] else rad[j]
             if delta / rmin > worst:
                 worst = delta / rmin
-        frc[i, 0] = fx
-        frc[i, 1] = fy
-        frc[i, 2] = fz
-        trq[i, 0] = tx
-        trq[i, 1] = ty
-        trq[i, 2] = tz
+        _store(frc, trq, i, fx, fy, fz, tx, ty, tz)
         ovr[i] = worst
         srow[i, 0] = sx
         srow[i, 1] = sy
@@ -127,12 +132,7 @@ def gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow
         for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
             fx, fy, fz, tx, ty, tz = add_reactions(i, out, trow, tlist, frc[i, 0], frc[i, 1],
                                                    frc[i, 2], trq[i, 0], trq[i, 1], trq[i, 2])
-            frc[i, 0] = fx
-            frc[i, 1] = fy
-            frc[i, 2] = fz
-            trq[i, 0] = tx
-            trq[i, 1] = ty
-            trq[i, 2] = tz
+            _store(frc, trq, i, fx, fy, fz, tx, ty, tz)
             if ovr[i] > omax:
                 omax = ovr[i]
             integrate_grain(i, pos, vel, omg, fx, fy, fz, tx, ty, tz, dt, damping, inv_m[i],

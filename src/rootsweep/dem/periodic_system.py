@@ -7,7 +7,6 @@ rebuild (between rebuilds a grain may leave the cell: its pairs keep the image s
 the build, so the motion is continuous).
 """
 
-import hashlib
 import math
 
 import numpy as np
@@ -17,7 +16,8 @@ from .cell_list import transpose_pairs
 from .diagnostics import image_contacts
 from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
 from .periodic import build_pairs_periodic, periodic_grid, wrap
-from .system import ConfigError, ContactLaw, InstabilityError, Walls, check_range
+from .system import (ConfigError, ContactLaw, InstabilityError, ParticleViews, Walls,
+                     check_range)
 from .intruder import no_intruder
 from .timestep import a_priori_time_step, gershgorin_rows
 
@@ -29,7 +29,7 @@ NO_INTRUDER = no_intruder()
 C_LENGTH, C_BUILD, C_MODE, C_LVEL, C_TARGET, C_STRESS, C_STIFF = range(7)
 
 
-class PeriodicSystem:
+class PeriodicSystem(ParticleViews):
     """Spheres in a periodic box [0, L_0) x [0, L_1) x [0, L_2).
 
     Parameters as System's (density, law, damping, dt / safety, skin, max_overlap, servo
@@ -250,22 +250,8 @@ class PeriodicSystem:
             f"deforms too fast for the contact stiffness (lower the strain rate)")
 
     # ------------------------------------------------------------------ views
-    @property
-    def n(self):
-        return len(self.rad)
-
-    def by_id(self, name):
-        a = getattr(self, name)
-        out = np.empty_like(a)
-        out[self.ids] = a
-        return out
-
-    def state_sha256(self):
-        h = hashlib.sha256()
-        for name in ("pos", "vel", "omg"):
-            h.update(np.ascontiguousarray(self.by_id(name), dtype=np.float64).tobytes())
-        h.update(self.length.tobytes())
-        return h.hexdigest()
+    def state_extra(self):
+        return (self.length,)
 
     def contact_table(self):
         """Touching image pairs as a dict of arrays (force on j from the current overlap

@@ -71,6 +71,35 @@ class ContactLaw:
         return self.eta_r > 0.0 and self.alpha_r > 0.0 and self.alpha_s > 0.0
 
 
+class ParticleViews:
+    """Views of a particle system's state (System, PeriodicSystem): per-particle arrays in
+    original id order (the core keeps them sorted by cell) and a hash of the state."""
+
+    def by_id(self, name):
+        """A per-particle array in original id order."""
+        a = getattr(self, name)
+        out = np.empty_like(a)
+        out[self.ids] = a
+        return out
+
+    def state_sha256(self):
+        """SHA-256 of positions, velocities and spins (float64, id order), then of the
+        extra state that defines the system (state_extra: e.g. a periodic cell's sides)."""
+        h = hashlib.sha256()
+        for name in ("pos", "vel", "omg"):
+            h.update(np.ascontiguousarray(self.by_id(name), dtype=np.float64).tobytes())
+        for a in self.state_extra():
+            h.update(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+        return h.hexdigest()
+
+    def state_extra(self):
+        return ()
+
+    @property
+    def n(self):
+        return len(self.rad)
+
+
 @dataclass
 class Walls:
     """Six axis-aligned walls: positions, velocities, control modes, target stresses."""
@@ -115,7 +144,7 @@ SPECTRAL_MIN_COORDINATION = 2.0  # below: a loose cloud, the a priori rule (shea
 #                                  packings dilate to about 4: they keep the spectral step)
 
 
-class System:
+class System(ParticleViews):
     """Spheres in a box of walls with the paper's contact law.
 
     Parameters
@@ -501,23 +530,6 @@ class System:
         self.ihist = empty_springs(self.n, int(slots))
 
     # ------------------------------------------------------------------ views
-    def by_id(self, name):
-        """A per-particle array in original id order."""
-        a = getattr(self, name)
-        out = np.empty_like(a)
-        out[self.ids] = a
-        return out
-
-    def state_sha256(self):
-        """SHA-256 of positions, velocities and spins (float64, id order)."""
-        h = hashlib.sha256()
-        for name in ("pos", "vel", "omg"):
-            h.update(np.ascontiguousarray(self.by_id(name), dtype=np.float64).tobytes())
-        return h.hexdigest()
-
-    @property
-    def n(self):
-        return len(self.rad)
 
     def history_pairs(self):
         """Active springs as (id_i, id_j, hist) for saving a restartable state."""
