@@ -19,9 +19,9 @@ with logged(sm) as log:
     plots.fig_triaxial_sizes(sm.output.sizes, sm.output.figure)
     # the curves: the first packing of the largest sample of each (boundary, porosity)
     best = {}
-    for path, b, p, n, s in zip(ds["path"].values, ds["boundary"].values,
-                                ds["porosity_target"].values, ds["grains"].values,
-                                ds["seed"].values):
+    for path, b, p, n, s in zip(ds["test_path"].values, ds["test_boundary"].values,
+                                ds["test_porosity_target"].values, ds["test_grains"].values,
+                                ds["test_seed"].values):
         key = (str(b), float(p))
         if key not in best or n > best[key][0] or (n == best[key][0] and s < best[key][1]):
             best[key] = (n, s, str(path))

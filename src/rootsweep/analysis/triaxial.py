@@ -75,9 +75,11 @@ def angles(records):
 
 
 def size_series(paths, out_path=None):
-    """The triaxial_sizes study: one row per test (boundary, grains, porosity, seed, angles)
-    and, per (boundary, target porosity, size), the mean and standard error over its
-    packings (NaN error for one packing). Written to out_path (HDF5) if given."""
+    """The triaxial_sizes study: per test (dim `test`, variables test_<name>: path,
+    boundary, grains, porosity, porosity_target, seed, peak, critical_state, dilatancy,
+    wall_seconds) and, per (boundary, target porosity, size) (dim `case`), the mean and
+    standard error over its packings (NaN error for one packing). Written to out_path
+    (HDF5) if given."""
     import xarray as xr
 
     from .. import store
@@ -94,7 +96,7 @@ def size_series(paths, out_path=None):
                 dilatancy=float(a["dilatancy_angle_deg"]),
                 wall_seconds=float(a.get("wall_seconds", np.nan))
                 + float(a.get("compaction_seconds", 0.0))))
-    test = {k: ("test", np.array([r[k] for r in rows]), {"units": _unit(k)})
+    test = {f"test_{k}": ("test", np.array([r[k] for r in rows]), {"units": _unit(k)})
             for k in rows[0]} if rows else {}
     out = xr.Dataset(test)
     # groups: the same boundary and target porosity, sizes within 25 % of each other

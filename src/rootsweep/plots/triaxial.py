@@ -57,10 +57,17 @@ def fig_triaxial_sizes(sizes_path, out):
             e = ds[f"{var}_sem"].values[sel]
             ax.errorbar(n, m, yerr=np.where(np.isfinite(e), e, 0.0), fmt="o" + STYLE.get(b, ":"),
                         color=f"C{k}", capsize=3, ms=4, label=f"{b}, target n = {p:g}")
+    sizes = []  # one tick per nominal size (tests within 25 % of each other share it)
+    for n in sorted(float(g) for g in ds["grains"].values):
+        if not sizes or n > 1.25 * sizes[-1]:
+            sizes.append(n)
+    sizes = [int(float(f"{n:.2g}")) for n in sizes]
     for ax, what in ((ax1, "peak"), (ax2, "critical state (15-20 %)")):
         ax.axhline(paper.FRICTION_ANGLE_DEG, color="0.3", lw=0.8, ls=":",
                    label=f"paper {paper.FRICTION_ANGLE_DEG}°")
         ax.set_xscale("log")
+        ax.minorticks_off()
+        ax.set_xticks(sizes, [f"{n:,}" for n in sizes])
         ax.set_xlabel("grains")
         ax.set_ylabel(f"friction angle, {what} [deg]")
     fig.legend(*ax1.get_legend_handles_labels(), loc="outside lower center", ncol=2,
