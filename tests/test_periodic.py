@@ -227,3 +227,39 @@ def test_periodic_cell_bit_identical_for_1_and_2_threads():
         out[t] = (int(rebuilds), sha)
     assert out["1"][0] > 1
     assert out["1"] == out["2"]
+
+
+def test_affine_motion_of_the_image_drives_the_shear_spring():
+    """Two grains at rest touching obliquely through the z face while the cell shortens in
+    z at a prescribed rate: the image's velocity relative to i is edot d (no grain moves),
+    so after the step that sees the rate the shear spring on j is Ks dt times the tangential
+    part of (0, 0, edot d_z): direction and magnitude (a sign error in the affine term
+    flips it)."""
+    law = ContactLaw(phi_c_deg=60.0)  # far from sliding
+    length = np.array([8 * R, 8 * R, 8 * R])
+    d = 1.98 * R * np.array([0.6, 0.0, 0.8])
+    pos = np.array([[4 * R, 4 * R, 7.5 * R], [4 * R + d[0], 4 * R, 7.5 * R + d[2] - 8 * R]])
+    s = PeriodicSystem(pos, [R, R], length, law=law, damping=0.0, dt=1e-9, skin=0.1 * R)
+    rate = 50.0  # 1/s, compression
+    s.strain_at(2, rate)
+    s.run(1)  # measures, then strains the cell: the rate is seen from the next step
+    s.run(1)
+    k = int(np.flatnonzero(np.any(s.shift != 0, axis=1))[0])
+    i = int(np.searchsorted(np.cumsum(np.diff(s.row)), k, side="right"))
+    j = int(s.pj[k])
+    branch = s.pos[j] + s.shift[k] * s.length - s.pos[i]
+    n = branch / np.linalg.norm(branch)
+    edot = -rate * 8 * R / s.length[2]  # dL/dt = -rate L0, per current length
+    v = np.array([0.0, 0.0, edot * branch[2]])
+    v_t = v - np.dot(v, n) * n
+    ks = stiffnesses(R, R, law.Ec, law.alpha_s, law.alpha_r)[1]
+    fs = s.hist[k, :3]
+    # the same increment as a free pair whose j moves at that relative velocity (the law's
+    # own sign convention), and of magnitude Ks dt |v_t|
+    free = System(np.array([[0.0, 0.0, 0.0], branch]) + 20 * R, [R, R], law=law,
+                  vel=np.array([[0.0, 0.0, 0.0], v]), damping=0.0, dt=1e-9, skin=0.1 * R)
+    free.run(1)
+    k_free = 0
+    assert np.linalg.norm(free.hist[k_free, :3]) > 0.0
+    assert np.allclose(fs, free.hist[k_free, :3], rtol=2e-3, atol=1e-6 * np.linalg.norm(fs))
+    assert np.linalg.norm(fs) == pytest.approx(ks * 1e-9 * np.linalg.norm(v_t), rel=2e-3)
