@@ -21,6 +21,7 @@ include: "workflow/rules/numba.smk"
 include: "workflow/rules/sample.smk"
 include: "workflow/rules/penetration.smk"
 include: "workflow/rules/speed_vs_error.smk"
+include: "workflow/rules/chamber.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/bench.smk"
 

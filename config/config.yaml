@@ -67,6 +67,26 @@ triaxial_sizes:
     - {porosity: 0.39, grains: [2000, 8000, 32000], seeds: [3, 2, 1]}
     - {porosity: 0.41, grains: [2000, 8000], seeds: [3, 1]}
   walls: {chamber_per_d50: [12.5, 19.8, 31.4], seeds: [3, 2, 1]}
+# `snakemake -j2 chamber_study` (its own target): the chamber-width convergence, growth and
+# push, rigid walls (fixed, BC3-like) against side walls at the sample pressure
+# (lateral_servo, BC1-like), in slabs of one height (the tip tip_depth below the top, the
+# travel and its margin below it), the wide chambers refined (README, "Chamber convergence")
+chamber_study:
+  walls: [fixed, lateral_servo]
+  modes: [growth, push]
+  # the coarse shells of a refined packing (scenes/refinement.py); R_ref is the study's rref
+  refinement: {factor: 1.5, max_scale: 3.0, layers: 4}
+  studies:
+    - ratio: 6.8
+      unit: root          # widths, tip_depth and rref in D_root
+      tip_depth: 1.5
+      widths: [2, 3, 5, 10, 20]
+      seeds: [0]
+      refine_from: 10
+      rref: 1.5
+      # the refinement error: R_ref against the unrefined packing at one width (growth,
+      # both walls), the unrefined packings' seeds for the spread
+      refinement_test: {width: 5, rref: [1, 1.5, 2], seeds: [0, 1]}
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:

@@ -79,6 +79,44 @@ properties:
           seeds: {type: array, items: {type: integer, minimum: 1}, description: "packings per box (same length)"}
         required: [chamber_per_d50, seeds]
     required: [periodic, walls]
+  chamber_study:
+    type: object
+    additionalProperties: false
+    description: "`snakemake -j2 chamber_study`: chamber-width convergence per ratio, both boundary types"
+    properties:
+      walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
+      modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
+      refinement:
+        type: object
+        additionalProperties: false
+        properties:
+          factor: {type: number, exclusiveMinimum: 1, maximum: 4}
+          max_scale: {type: number, minimum: 1, maximum: 8}
+          layers: {type: integer, minimum: 1, maximum: 20}
+        required: [factor, max_scale, layers]
+      studies:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          properties:
+            ratio: {type: number, exclusiveMinimum: 0, maximum: 100}
+            unit: {type: string, enum: [root, d50], description: "unit of widths, tip_depth and rref: D_root or D50"}
+            tip_depth: {type: number, exclusiveMinimum: 0, maximum: 100, description: "tip below the top, in the unit"}
+            widths: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1, maximum: 1000}}
+            seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+            refine_from: {type: [number, "null"], description: "widths from this on are refined with rref (null: none)"}
+            rref: {type: number, exclusiveMinimum: 0, maximum: 100, description: "refinement radius R_ref, in the unit"}
+            refinement_test:
+              type: object
+              additionalProperties: false
+              properties:
+                width: {type: number, exclusiveMinimum: 1}
+                rref: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+                seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+              required: [width, rref, seeds]
+          required: [ratio, unit, tip_depth, widths]
+    required: [walls, modes, refinement, studies]
   analysis:
     type: object
     additionalProperties: false

@@ -137,6 +137,22 @@ def test_tall_chamber_geometry():
     assert tall_chamber(0.01, 6.8e-3, D50, None) == (0.01, 0.005)
 
 
+def test_tall_chamber_slab_keeps_its_height_as_the_width_grows():
+    """With a tip_depth (the chamber study's slab) the height and the tip's place do not
+    depend on the width; the room below the tip is 1.25 x (travel + margin)."""
+    from rootsweep.dem.system import ConfigError
+    from rootsweep.scenes.sample import BELOW_SLACK, tall_chamber
+    mt = {"per_root": 2.0, "per_d50": 15.0, "bottom_margin_root": 0.75, "bottom_margin_d50": 3}
+    d = 6.8e-3
+    shapes = {tall_chamber(w * d, d, D50, mt, tip_depth=1.5 * d) for w in (2, 5, 20)}
+    assert len(shapes) == 1
+    h, tip = shapes.pop()
+    assert tip == pytest.approx(BELOW_SLACK * 2.75 * d)
+    assert h - tip == pytest.approx(1.5 * d)
+    with pytest.raises(ConfigError, match="max_travel"):
+        tall_chamber(5 * d, d, D50, None, tip_depth=d)
+
+
 def test_density_scale_for_keeps_the_inertial_number_below_the_target():
     from rootsweep.scenes.penetration import density_scale_for, inertial_number
     for ratio, expected in ((1.5, 1.0), (6.8, 4.0), (10.0, 8.0), (15.0, 16.0)):

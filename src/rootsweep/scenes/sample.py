@@ -58,11 +58,21 @@ def tip_height(smp):
 BELOW_SLACK = 1.25
 
 
-def tall_chamber(width, d_root, d50, max_travel):
+def tall_chamber(width, d_root, d50, max_travel, tip_depth=None):
     """(H_chamber, tip_height) [m] of a chamber `width` wide for a penetration section's
     max_travel (a mapping, or None): the tip D_chamber / 2 below the top (the paper's centre
     as seen from the top), and below it BELOW_SLACK x (travel + bottom margin), at least
-    D_chamber / 2. With max_travel None: the paper's cube, tip at the centre."""
+    D_chamber / 2. With max_travel None: the paper's cube, tip at the centre.
+
+    tip_depth [m] (the chamber study's slab): the tip that far below the top and exactly
+    BELOW_SLACK x (travel + bottom margin) above the bottom, whatever the width, so that a
+    series of widths changes the lateral boundary only."""
+    if tip_depth is not None:
+        if not max_travel:
+            raise ConfigError("tall_chamber: a tip_depth needs penetration.max_travel "
+                              "(the room below the tip)")
+        if not tip_depth > 0.0:
+            raise ConfigError(f"tall_chamber: tip_depth = {tip_depth!r} m must be > 0")
     if not max_travel:
         return width, 0.5 * width
     mt = dict({"per_root": 3.0, "per_d50": 30.0, "ratio_split": 1.0,
@@ -71,6 +81,9 @@ def tall_chamber(width, d_root, d50, max_travel):
         below = (mt["per_root"] + mt["bottom_margin_root"]) * d_root
     else:
         below = (mt["per_d50"] + mt["bottom_margin_d50"]) * d50
+    if tip_depth is not None:
+        below = BELOW_SLACK * below
+        return float(tip_depth) + below, below
     below = max(0.5 * width, BELOW_SLACK * below)
     return 0.5 * width + below, below
 

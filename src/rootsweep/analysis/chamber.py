@@ -1,0 +1,226 @@
+"""The chamber-width study (issue 12): its run files -> one table and a convergence verdict.
+
+Every run is tested for steadiness (``runs.run_result``: the pressure's trend over the last
+window, a test a ramp fails) and measured twice: its steady mean (where steady) and its mean
+over the same depths for every run of a study (``window``: the last ``SteadyRule.min_travel``
+of the planned travel), the comparison that still means something where the rigid box's
+pressure climbs.
+
+Convergence (per mode), from the width series only (seed 0; refined from the study's
+refine_from on):
+* bracket: at one width both boundary types steady and |p_fixed - p_servo| within
+  ``bracket_tol`` (10 %) of their mean, the 95 % interval of the difference included;
+* successive: two successive widths of one boundary type both steady and within
+  ``successive_tol`` (5 %) of the wider one, the 95 % interval included.
+The converged width is the smallest width where either holds (for successive sizes: the
+narrower of the two), NaN where none does.
+
+The refinement test (one width, growth): the equal-depth mean of each R_ref against the mean
+of the unrefined packings (seeds), with the seeds' sample standard deviation as the spread;
+an R_ref is inside the spread when |error| <= spread.
+"""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from .. import store
+from ..workflow import name_values
+from .runs import run_result, window_mean
+from .steady_state import SteadyRule
+
+Z95 = 1.96
+
+
+def _packing_attrs(path):
+    try:
+        with xr.open_dataset(path, engine=store.ENGINE) as ds:
+            return dict(ds.attrs)
+    except (OSError, ValueError):
+        return {}
+
+
+def run_row(path, rule):
+    """One run of the study: its key~value name, its steady result and its window mean."""
+    kv = name_values(path)
+    r = run_result(path, rule)
+    d_root, d50 = float(r["D_root"]), float(r["D50"])
+    unit = "root" if "wroot" in kv else "d50"
+    width = float(kv["wroot"] if unit == "root" else kv["wd50"])
+    planned = float(r.get("max_travel") or r["travel"])
+    span = rule.min_travel(d_root, d50)
+    lo = max(0.0, planned - span)
+    wmean, wsem, nrec = window_mean(path, lo, planned)
+    pack = _packing_attrs(r.get("packing", ""))
+    return dict(
+        path=str(path), mode=r["mode"], walls=kv.get("walls", r.get("walls", "")),
+        unit=unit, width=width, rref=math.nan if kv["rref"] == "none" else float(kv["rref"]),
+        seed=int(kv["seed"]), grains=int(r["particles"]), D_root=d_root, D50=d50,
+        D_chamber_per_root=float(r["D_chamber"]) / d_root,
+        D_chamber_per_d50=float(r["D_chamber"]) / d50,
+        steady=bool(r["steady"]), steady_reason=str(r["steady_reason"]),
+        steady_mean_pressure=float(r["steady_mean_pressure"]) if r["steady"] else math.nan,
+        steady_sem_pressure=float(r["steady_sem_pressure"]) if r["steady"] else math.nan,
+        trend=float(r["steady_trend"]), window_start=lo, window_end=planned,
+        window_mean_pressure=wmean, window_sem_pressure=wsem, window_records=nrec,
+        travel_D_root=float(r["travel_D_root"]), max_overlap=float(r["max_overlap"]),
+        wall_seconds=float(r.get("wall_seconds", math.nan)),
+        compaction_seconds=float(pack.get("wall_seconds", math.nan)),
+        porosity=float(pack.get("porosity", math.nan)))
+
+
+def _rel_diff(a, sa, b, sb):
+    """(a - b) / mean(a, b) and its 1-sigma (independent errors)."""
+    m = 0.5 * (a + b)
+    d = (a - b) / m
+    sd = math.hypot(sa, sb) / m
+    return d, sd
+
+
+def _within(d, sd, tol):
+    return bool(np.isfinite(d) and abs(d) + Z95 * sd <= tol)
+
+
+def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
+    """Per mode: the bracket and successive-size verdicts, and the converged width."""
+    widths = sorted(study["widths"])
+    refine_from = study.get("refine_from")
+
+    def series_rref(w):
+        return study.get("rref") if refine_from is not None and w >= refine_from else None
+
+    def pick(mode, walls, w):
+        rref = series_rref(w)
+        for r in rows:
+            same_ref = (math.isnan(r["rref"]) and rref is None) or r["rref"] == rref
+            if (r["mode"], r["walls"], r["width"], r["seed"]) == (mode, walls, w, 0) \
+                    and same_ref:
+                return r
+        return None
+
+    out = {}
+    for mode in study["modes"]:
+        checks, found = [], math.nan
+        for i, w in enumerate(widths):
+            pair = [pick(mode, b, w) for b in study["walls"]]
+            if len(pair) == 2 and all(p is not None for p in pair):
+                a, b = pair
+                ok = a["steady"] and b["steady"]
+                d, sd = _rel_diff(a["steady_mean_pressure"], a["steady_sem_pressure"],
+                                  b["steady_mean_pressure"], b["steady_sem_pressure"]) \
+                    if ok else (math.nan, math.nan)
+                hit = ok and _within(d, sd, bracket_tol)
+                checks.append(dict(kind="bracket", width=w, width_to=w, walls="both",
+                                   rel_diff=d, rel_diff_sigma=sd, converged=hit))
+                if hit and math.isnan(found):
+                    found = w
+            if i + 1 < len(widths):
+                w2 = widths[i + 1]
+                for b in study["walls"]:
+                    p, q = pick(mode, b, w), pick(mode, b, w2)
+                    if p is None or q is None:
+                        continue
+                    ok = p["steady"] and q["steady"]
+                    if ok:
+                        m2 = q["steady_mean_pressure"]
+                        d = (p["steady_mean_pressure"] - m2) / m2
+                        sd = math.hypot(p["steady_sem_pressure"], q["steady_sem_pressure"]) / m2
+                    else:
+                        d = sd = math.nan
+                    hit = ok and _within(d, sd, successive_tol)
+                    checks.append(dict(kind="successive", width=w, width_to=w2, walls=b,
+                                       rel_diff=d, rel_diff_sigma=sd, converged=hit))
+                    if hit and (math.isnan(found) or w < found):
+                        found = w
+        out[mode] = dict(converged_width=found, checks=checks)
+    return out
+
+
+def refinement_test(rows, study):
+    """Per boundary type: the unrefined seeds' mean and spread, each R_ref's error."""
+    t = study.get("refinement_test")
+    if not t:
+        return []
+    out = []
+    for b in study["walls"]:
+        base = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+                and r["width"] == t["width"] and math.isnan(r["rref"])
+                and r["seed"] in t["seeds"]]
+        vals = np.array([r["window_mean_pressure"] for r in base], float)
+        mean = float(vals.mean()) if len(vals) else math.nan
+        spread = float(vals.std(ddof=1) / mean) if len(vals) > 1 else math.nan
+        grains = float(np.mean([r["grains"] for r in base])) if base else math.nan
+        cost = float(np.mean([r["wall_seconds"] + r["compaction_seconds"] for r in base])) \
+            if base else math.nan
+        out.append(dict(walls=b, rref=math.nan, grains=grains, seconds=cost,
+                        pressure=mean, error=0.0, spread=spread, inside=True,
+                        seeds=len(base)))
+        for rr in t["rref"]:
+            hit = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+                   and r["width"] == t["width"] and r["rref"] == rr and r["seed"] == 0]
+            if not hit:
+                continue
+            r = hit[0]
+            err = (r["window_mean_pressure"] - mean) / mean
+            out.append(dict(walls=b, rref=float(rr), grains=float(r["grains"]),
+                            seconds=r["wall_seconds"] + r["compaction_seconds"],
+                            pressure=r["window_mean_pressure"], error=err, spread=spread,
+                            inside=bool(abs(err) <= spread), seeds=1))
+    return out
+
+
+def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.05):
+    """The study's table (dimension run), its refinement test (dimension ref) and its
+    convergence checks (dimension check), with the converged width per mode as attrs."""
+    rule = SteadyRule() if rule is None else rule
+    rows = sorted((run_row(p, rule) for p in paths),
+                  key=lambda r: (r["mode"], r["walls"], r["width"],
+                                 -1 if math.isnan(r["rref"]) else r["rref"], r["seed"]))
+    if not rows:
+        raise ValueError("chamber study: no run files")
+    conv = convergence(rows, study, bracket_tol, successive_tol)
+    ref = refinement_test(rows, study)
+    data = {k: ("run", np.array([r[k] for r in rows])) for k in rows[0]}
+    units = {"width": "D_root" if rows[0]["unit"] == "root" else "D50", "rref": "same as width",
+             "steady_mean_pressure": "Pa", "steady_sem_pressure": "Pa",
+             "window_mean_pressure": "Pa", "window_sem_pressure": "Pa", "window_start": "m",
+             "window_end": "m", "max_overlap": "1 (of the smaller radius)",
+             "wall_seconds": "s", "compaction_seconds": "s", "D_root": "m", "D50": "m"}
+    ds = xr.Dataset({k: (d, v, {"units": units.get(k, "1")}) for k, (d, v) in data.items()})
+    checks = [dict(c, mode=m) for m, v in conv.items() for c in v["checks"]]
+    if checks:
+        for k in checks[0]:
+            ds[f"check_{k}"] = ("check", np.array([c[k] for c in checks]), {"units": "1"})
+    if ref:
+        for k in ref[0]:
+            ds[f"ref_{k}"] = ("ref", np.array([r[k] for r in ref]),
+                              {"units": {"pressure": "Pa", "seconds": "s"}.get(k, "1")})
+    ds.attrs.update(ratio=float(study["ratio"]), unit=study.get("unit", "root"),
+                    tip_depth=float(study["tip_depth"]), bracket_tol=bracket_tol,
+                    successive_tol=successive_tol,
+                    refine_from=float(study["refine_from"])
+                    if study.get("refine_from") is not None else math.nan,
+                    rref=float(study.get("rref", math.nan)))
+    for m, v in conv.items():
+        ds.attrs[f"converged_width_{m}"] = float(v["converged_width"])
+    return ds
+
+
+def refinement_markdown(ds):
+    """The refinement test as a markdown table (benchmarks/README.md)."""
+    if "ref_walls" not in ds:
+        return ""
+    lines = ["| walls | R_ref [D_root] | grains | wall time (compaction + run) [s] | "
+             "pressure, equal depths [MPa] | error vs unrefined | seed spread |",
+             "|---|---|---|---|---|---|---|"]
+    for i in range(ds.sizes["ref"]):
+        rr = float(ds.ref_rref[i])
+        lines.append(
+            f"| {ds.ref_walls.values[i]} | {'unrefined' if math.isnan(rr) else f'{rr:g}'}"
+            f"{'' if not math.isnan(rr) else f' ({int(ds.ref_seeds[i])} seeds)'} | "
+            f"{float(ds.ref_grains[i]):,.0f} | {float(ds.ref_seconds[i]):.0f} | "
+            f"{float(ds.ref_pressure[i]) / 1e6:.2f} | "
+            f"{'-' if math.isnan(rr) else f'{100 * float(ds.ref_error[i]):+.1f} %'} | "
+            f"{100 * float(ds.ref_spread[i]):.1f} % |")
+    return "\n".join(lines)

@@ -1,0 +1,132 @@
+"""Figures of the chamber-width study: pressure and largest overlap against the width, and
+every run's pressure against depth (to be looked at before any mean is trusted)."""
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from .. import store
+from ._common import COLOURS, new_figure, note, save
+
+WALL_STYLE = {"fixed": dict(marker="s", ls="-", label="rigid walls (BC3-like)"),
+              "lateral_servo": dict(marker="o", ls="--",
+                                    label="side walls at the pressure (BC1-like)"),
+              "servo": dict(marker="D", ls=":", label="six walls at the pressure")}
+
+
+def _series(ds, mode, walls):
+    """The width series of one mode and boundary (seed 0, the study's refinement)."""
+    rf, rref = ds.attrs.get("refine_from", math.nan), ds.attrs.get("rref", math.nan)
+    keep = []
+    for i in range(ds.sizes["run"]):
+        if str(ds["mode"].values[i]) != mode or str(ds["walls"].values[i]) != walls \
+                or int(ds["seed"].values[i]) != 0:
+            continue
+        w, r = float(ds["width"].values[i]), float(ds["rref"].values[i])
+        want = rref if (not math.isnan(rf) and w >= rf) else math.nan
+        if (math.isnan(want) and math.isnan(r)) or r == want:
+            keep.append(i)
+    keep.sort(key=lambda i: float(ds["width"].values[i]))
+    return keep
+
+
+def fig_chamber(ds, out):
+    """(a) growth and (b) push pressure against the chamber width, both boundary types:
+    filled where steady (steady mean, 2 SEM bars), hollow where not (the mean over the
+    study's common depth window); the converged width marked; (c) largest overlap."""
+    unit = "D_{root}" if ds.attrs.get("unit", "root") == "root" else "D_{50}"
+    fig, axes = new_figure(3, 1, width=4.3, height=3.6)
+    modes = [m for m in ("growth", "push") if m in set(ds["mode"].values.tolist())]
+    walls = [b for b in WALL_STYLE if b in set(ds["walls"].values.tolist())]
+    for k, mode in enumerate(("growth", "push")):
+        ax = axes[k]
+        if mode not in modes:
+            note(ax, f"no {mode} runs")
+            continue
+        for b in walls:
+            idx = _series(ds, mode, b)
+            if not idx:
+                continue
+            w = ds["width"].values[idx].astype(float)
+            st = ds["steady"].values[idx].astype(bool)
+            pm = np.where(st, ds["steady_mean_pressure"].values[idx],
+                          ds["window_mean_pressure"].values[idx]) / 1e6
+            ps = np.where(st, ds["steady_sem_pressure"].values[idx],
+                          ds["window_sem_pressure"].values[idx]) / 1e6
+            sty = WALL_STYLE[b]
+            ax.plot(w, pm, ls=sty["ls"], color=COLOURS[mode], lw=1)
+            ax.errorbar(w[st], pm[st], yerr=2 * ps[st], fmt=sty["marker"], color=COLOURS[mode],
+                        ms=6, capsize=2, label=f"{sty['label']}, steady")
+            if (~st).any():
+                ax.plot(w[~st], pm[~st], sty["marker"], mfc="white", mec=COLOURS[mode], ms=6,
+                        label=f"{sty['label']}, not steady (window mean)")
+        cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
+        if math.isfinite(cw):
+            ax.axvline(cw, color="0.3", lw=0.8, ls=":")
+            ax.text(cw, 0.97, f" converged: {cw:g} ${unit}$", transform=ax.get_xaxis_transform(),
+                    va="top", fontsize=8)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
+        ax.set_ylabel("tip pressure [MPa]")
+        ax.set_title(f"({'ab'[k]}) {mode}, $D_{{root}}/D_{{50}}$ = {ds.attrs['ratio']:g}",
+                     fontsize=10)
+    ax = axes[2]
+    for mode in modes:
+        for b in walls:
+            idx = _series(ds, mode, b)
+            if idx:
+                ax.plot(ds["width"].values[idx], ds["max_overlap"].values[idx],
+                        WALL_STYLE[b]["marker"] + WALL_STYLE[b]["ls"], color=COLOURS[mode],
+                        lw=1, ms=5, label=f"{mode}, {b}")
+    ax.axhline(0.3, color="0.5", lw=0.8, ls=":")
+    ax.text(0.02, 0.3, " flag: 0.3 R", transform=ax.get_yaxis_transform(), va="bottom",
+            fontsize=8)
+    ax.set_xscale("log")
+    ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
+    ax.set_ylabel("largest overlap / smaller radius")
+    ax.set_title("(c) largest overlap of the run", fontsize=10)
+    handles, labels = [], []
+    for a in axes:
+        h, lab = a.get_legend_handles_labels()
+        for hh, ll in zip(h, lab):
+            if ll not in labels:
+                handles.append(hh)
+                labels.append(ll)
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+    return save(fig, out)
+
+
+def fig_chamber_curves(ds, out):
+    """Pressure against travel of every run of the width series: a column per width,
+    a row per mode, both boundary types in each panel (the steady window shaded)."""
+    widths = sorted(set(ds["width"].values.astype(float).tolist()))
+    modes = [m for m in ("growth", "push") if m in set(ds["mode"].values.tolist())]
+    fig, axes = new_figure(len(widths), len(modes), width=2.7, height=2.4)
+    walls = [b for b in WALL_STYLE if b in set(ds["walls"].values.tolist())]
+    for j, mode in enumerate(modes):
+        for i, w in enumerate(widths):
+            ax = axes[j * len(widths) + i]
+            for b in walls:
+                for k in _series(ds, mode, b):
+                    if float(ds["width"].values[k]) != w:
+                        continue
+                    with xr.open_dataset(str(ds["path"].values[k]), engine=store.ENGINE) as r:
+                        depth = r["depth"].values / float(ds["D_root"].values[k])
+                        p = r["pressure"].values / 1e6
+                    steady = bool(ds["steady"].values[k])
+                    ax.plot(depth, p, WALL_STYLE[b]["ls"], color=COLOURS[mode], lw=0.9,
+                            label=f"{b} ({'steady' if steady else 'not steady'})")
+                    lo = float(ds["window_start"].values[k]) / float(ds["D_root"].values[k])
+                    hi = float(ds["window_end"].values[k]) / float(ds["D_root"].values[k])
+                    ax.axvspan(lo, hi, color="0.93", zorder=0)
+            ax.set_title(f"{mode}, {w:g} "
+                         f"{'D_root' if ds.attrs.get('unit', 'root') == 'root' else 'D50'}",
+                         fontsize=8)
+            ax.set_xlabel("travel / D_root", fontsize=8)
+            if i == 0:
+                ax.set_ylabel("pressure [MPa]", fontsize=8)
+            ax.tick_params(labelsize=7)
+            ax.legend(fontsize=6, frameon=False)
+    return save(fig, out)

@@ -1,0 +1,101 @@
+"""The chamber study's bookkeeping: exact key~value names, the convergence verdict and the
+refinement test (synthetic rows with known answers)."""
+import math
+
+import pytest
+from hypothesis import given, strategies as st
+
+from rootsweep.analysis.chamber import convergence, refinement_test
+from rootsweep.workflow import exact, name_values
+
+
+@pytest.mark.parametrize("x, text", [(5, "5"), (6.8, "6.8"), (0.1, "0.1"), (1.5, "1.5"),
+                                     (136, "136"), (1e-05, "1e-05"), (15.912, "15.912")])
+def test_exact_spells_the_value_itself(x, text):
+    assert exact(x) == text
+
+
+@given(st.floats(min_value=1e-6, max_value=1e6, allow_nan=False))
+def test_exact_reads_back_as_the_same_float(x):
+    assert float(exact(x)) == x
+
+
+def test_name_values_reads_every_pair_back():
+    name = ("results/chamber/runs/mode~push_walls~lateral_servo_ratio~6.8_top~1.5"
+            "_wroot~20_rref~1.5_seed~0.h5")
+    assert name_values(name) == {"mode": "push", "walls": "lateral_servo", "ratio": "6.8",
+                                 "top": "1.5", "wroot": "20", "rref": "1.5", "seed": "0"}
+    with pytest.raises(ValueError, match="key~value"):
+        name_values("growth_r6.8_c12.24.h5")
+    with pytest.raises(ValueError, match="twice"):
+        name_values("a~1_a~2.h5")
+
+
+STUDY = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 3, 5, 10, 20], refine_from=10,
+             rref=1.5, walls=["fixed", "lateral_servo"], modes=["growth"],
+             refinement_test=dict(width=5, rref=[1, 1.5], seeds=[0, 1]))
+
+
+def _row(walls, width, p, sem=0.05e6, steady=True, rref=None, seed=0, window=None, mode="growth"):
+    if rref is None:
+        rref = 1.5 if width >= 10 else math.nan
+    return dict(mode=mode, walls=walls, width=float(width), rref=float(rref), seed=seed,
+                steady=steady, steady_mean_pressure=p if steady else math.nan,
+                steady_sem_pressure=sem if steady else math.nan,
+                window_mean_pressure=p if window is None else window, grains=1000,
+                wall_seconds=10.0, compaction_seconds=20.0)
+
+
+# rigid walls fall towards the free-field answer, side walls at the pressure rise to it
+FIXED = {2: 40e6, 3: 20e6, 5: 12e6, 10: 10.5e6, 20: 10.3e6}
+SERVO = {2: 3e6, 3: 5e6, 5: 8e6, 10: 9.9e6, 20: 10.2e6}
+
+
+def test_converged_width_is_where_the_bounds_meet():
+    rows = [_row("fixed", w, p) for w, p in FIXED.items()]
+    rows += [_row("lateral_servo", w, p) for w, p in SERVO.items()]
+    c = convergence(rows, STUDY)["growth"]
+    assert c["converged_width"] == 10
+    hits = {(k["kind"], k["width"], k["walls"]) for k in c["checks"] if k["converged"]}
+    # at 10 D_root: 10.5 vs 9.9 MPa, 5.9 % apart (< 10 %); 10 -> 20: 1.9 % and 3.0 % (< 5 %)
+    assert hits == {("bracket", 10, "both"), ("bracket", 20, "both"),
+                    ("successive", 10, "fixed"), ("successive", 10, "lateral_servo")}
+
+
+def test_unsteady_or_uncertain_points_do_not_converge():
+    rows = [_row("fixed", w, p, steady=w < 10) for w, p in FIXED.items()]
+    rows += [_row("lateral_servo", w, p) for w, p in SERVO.items()]
+    c = convergence(rows, STUDY)["growth"]
+    # fixed unsteady from 10 on: only the side walls' 10 -> 20 (3.0 %) is left
+    assert c["converged_width"] == 10
+    assert [k["walls"] for k in c["checks"] if k["converged"]] == ["lateral_servo"]
+    # the same pressures with 0.5 MPa SEMs (7 % on the differences): at 20 D_root the two
+    # bounds are 1 % apart, but 1 % + 1.96 x 6.9 % > 10 %
+    rows = [_row("fixed", w, p, sem=0.5e6) for w, p in FIXED.items()]
+    rows += [_row("lateral_servo", w, p, sem=0.5e6) for w, p in SERVO.items()]
+    assert math.isnan(convergence(rows, STUDY)["growth"]["converged_width"])
+
+
+def test_the_series_uses_the_studys_refinement_only():
+    rows = [_row("fixed", w, p) for w, p in FIXED.items()]
+    rows += [_row("lateral_servo", w, p) for w, p in SERVO.items()]
+    # an unrefined 10 D_root pair that would bracket at once is not part of the series
+    rows += [_row("fixed", 10, 9.0e6, rref=math.nan), _row("lateral_servo", 10, 9.0e6,
+                                                           rref=math.nan)]
+    assert convergence(rows, STUDY)["growth"]["converged_width"] == 10
+    rows = [r for r in rows if not (r["width"] == 10 and r["rref"] == 1.5)]
+    c = convergence(rows, STUDY)["growth"]
+    assert c["converged_width"] == 20  # without the refined 10 pair: only 20 brackets
+
+
+def test_refinement_error_against_the_seed_spread():
+    rows = [_row("fixed", 5, 10e6, seed=0), _row("fixed", 5, 11e6, seed=1),
+            _row("fixed", 5, 9e6, rref=1), _row("fixed", 5, 10.2e6, rref=1.5)]
+    out = {(r["walls"], r["rref"] if not math.isnan(r["rref"]) else None): r
+           for r in refinement_test(rows, dict(STUDY, walls=["fixed"]))}
+    base = out[("fixed", None)]
+    assert base["pressure"] == pytest.approx(10.5e6)
+    assert base["spread"] == pytest.approx(math.sqrt(0.5) * 1e6 / 10.5e6)  # 6.7 %
+    assert out[("fixed", 1.0)]["error"] == pytest.approx(-1.5 / 10.5)
+    assert not out[("fixed", 1.0)]["inside"]
+    assert out[("fixed", 1.5)]["inside"]
