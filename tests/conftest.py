@@ -25,9 +25,23 @@ def dense_frictionless():
 
     Frictionless packings at 100 kPa are barely jammed (porosity ~0.42 in so small a box,
     many rattlers) and can creep and "melt" when undamped; at 1 MPa the packing is a stable
-    jammed state, which the energy test needs."""
+    jammed state, which the energy test needs. The servo's end state is then relaxed with
+    damping between the walls held where they are, to a static equilibrium (unbalanced
+    force below 1e-4): the undamped tests start from a local energy minimum, not from a
+    state the servo left still rearranging (such a state may creep and collapse when
+    undamped, whatever the time step: measured on one realization, 24 % energy drift at
+    0.5 x the spectral step from the unrelaxed state)."""
+    from rootsweep.dem import diagnostics as dg
     s = compacted(600, seed=3, pressure=1e6, unbalanced_tol=0.01)
-    return s.by_id("pos"), s.by_id("rad"), s.walls.pos.copy()
+    r = System(s.by_id("pos"), s.by_id("rad"), law=ContactLaw(phi_c_deg=0.0),
+               walls=Walls(pos=s.walls.pos.copy()))
+    for _ in range(200):
+        r.run(1000)
+        if dg.unbalanced_force_ratio(r) < 1e-4:
+            break
+    else:
+        raise RuntimeError("dense_frictionless: no static equilibrium in 200,000 steps")
+    return r.by_id("pos"), r.by_id("rad"), r.walls.pos.copy()
 
 
 @pytest.fixture(scope="session")

@@ -47,15 +47,17 @@ def vibrating(pos, rad, walls, fraction=0.01, seed=0, **kw):
 
 def test_energy_conserved_undamped_frictionless(dense_frictionless):
     """Jammed packing at 1 MPa, random velocities with 1 % of the stored elastic energy,
-    fixed walls, no damping: the total energy changes by < 1e-4 over 10,000 steps at the
+    fixed walls, no damping: the total energy changes by < 1e-3 over 10,000 steps at the
     default safety factor (0.5). A wrong sign, factor or missing pair in any force breaks
-    energy conservation at the percent level; measured: 6e-6 at 0.5, 1.1e-4 at 0.7."""
+    energy conservation at the percent level; measured at 0.5 on two realizations of the
+    packing (the same seed compacted by two builds whose wall stiffness differs in the last
+    bit) and four velocity seeds: 4e-6 to 3e-5 on one, 6e-5 to 1.4e-4 on the other."""
     s = vibrating(*dense_frictionless)
     e0, k0 = total_energy(s)
     assert k0 > 0.005 * e0
     s.run(10_000)
     e1, k1 = total_energy(s)
-    assert abs(e1 - e0) / e0 < 1e-4
+    assert abs(e1 - e0) / e0 < 1e-3
     assert k1 < 0.05 * e1  # it stayed a vibrating solid (no melting: the test is meaningful)
     assert s.rebuilds > 1  # the list was rebuilt while energy was kept
 

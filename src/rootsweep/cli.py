@@ -5,29 +5,21 @@ import os
 import sys
 
 
-def _positive_int(name, lo=1, hi=None):
+def _arg(name, kind=float, lo=None, hi=None, lo_open=False):
+    """argparse type: a number of `kind` in the range, checked by the one range checker
+    (dem.system.check_range); the error names the option and the allowed range."""
+    from .dem.system import ConfigError, check_range
+
     def parse(text):
         try:
-            v = int(text)
+            v = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"--{name} must be an integer, got {text!r}")
-        if v < lo or (hi is not None and v > hi):
-            rng = f"[{lo}, {hi}]" if hi is not None else f">= {lo}"
-            raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range {rng}")
-        return v
-    return parse
-
-
-def _float_arg(name, lo_open):
-    """A finite float >= 0 (lo_open: > 0), named in the error."""
-    def parse(text):
+            what = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"--{name} must be {what}, got {text!r}")
         try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"--{name} must be a number, got {text!r}")
-        if not (0.0 < v if lo_open else 0.0 <= v) or v == float("inf"):
-            raise argparse.ArgumentTypeError(f"--{name} = {v} is outside the allowed range "
-                                             f"{'(' if lo_open else '['}0, inf)")
+            check_range(f"--{name}", v, lo, hi, lo_open=lo_open)
+        except ConfigError as e:
+            raise argparse.ArgumentTypeError(str(e)) from None
         return v
     return parse
 
@@ -96,7 +88,7 @@ def _triaxial(args):
     from . import config as cfgmod
     from . import packing, store
     from .analysis.triaxial import angles
-    from .dem.system import ConfigError
+    from .dem.system import ConfigError, check_range
     if args.periodic:
         if args.config is None or args.packing is not None:
             raise ConfigError("triaxial --periodic compacts its own periodic sample: give "
@@ -111,14 +103,15 @@ def _triaxial(args):
         cfg = cfgmod.validate(json.loads(src.attrs["config"]))
     tri = cfg["sample"]["triaxial"]
     if args.inertial_number is not None:
-        tri["inertial_number"] = cfgmod.check_number("--inertial-number", args.inertial_number,
-                                                     0, 0.01)
+        tri["inertial_number"] = check_range("--inertial-number", args.inertial_number,
+                                             0, 0.01, lo_open=True)
     if args.max_strain is not None:
-        tri["max_axial_strain"] = cfgmod.check_number("--max-strain", args.max_strain, 0, 0.5)
+        tri["max_axial_strain"] = check_range("--max-strain", args.max_strain, 0, 0.5,
+                                                  lo_open=True)
     if args.time_step is not None:
         tri["time_step"] = args.time_step
     if args.safety is not None:
-        tri["safety"] = cfgmod.check_number("--safety", args.safety, 0, 1)
+        tri["safety"] = check_range("--safety", args.safety, 0, 1, lo_open=True)
     if args.periodic:
         s, sigma3, d50, extra = _periodic_sample(cfg, args, tri)
     else:
@@ -351,15 +344,15 @@ def build_parser():
     p = argparse.ArgumentParser(prog="rootsweep", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
     b = sub.add_parser("bench", help="throughput of the DEM core on a dense packing at 100 kPa")
-    b.add_argument("--particles", type=_positive_int("particles", 2, 50_000_000), default=20000)
-    b.add_argument("--steps", type=_positive_int("steps", 1), default=500)
-    b.add_argument("--threads", type=_positive_int("threads", 1, os.cpu_count() or 1),
+    b.add_argument("--particles", type=_arg("particles", int, 2, 50_000_000), default=20000)
+    b.add_argument("--steps", type=_arg("steps", int, 1), default=500)
+    b.add_argument("--threads", type=_arg("threads", int, 1, os.cpu_count() or 1),
                    default=None, help="Numba threads (default: NUMBA_NUM_THREADS or all cores)")
-    b.add_argument("--seed", type=_positive_int("seed", 0), default=0)
-    b.add_argument("--repeat", type=_positive_int("repeat", 1, 100), default=3,
+    b.add_argument("--seed", type=_arg("seed", int, 0), default=0)
+    b.add_argument("--repeat", type=_arg("repeat", int, 1, 100), default=3,
                    help="time the S steps this many times in a row, report the fastest")
     b.add_argument("--json", action="store_true", help="one line of JSON")
-    b.add_argument("--eta-r", type=_float_arg("eta-r", False), default=None,
+    b.add_argument("--eta-r", type=_arg("eta-r", float, 0), default=None,
                    help="rolling coefficient of the run (0: no rolling spring needed)")
     b.add_argument("--free-top", action="store_true",
                    help="lift the top wall out of reach (a free surface: no grain touches it)")
@@ -378,8 +371,8 @@ def build_parser():
                    help="no walls: compact --grains grains of --config's sample into a "
                         "periodic cell, then shear it (lateral stresses servo-held)")
     t.add_argument("--config", default=None, help="with --periodic: YAML with 'sample'")
-    t.add_argument("--grains", type=_positive_int("grains", 8, 10_000_000), default=None)
-    t.add_argument("--seed", type=_positive_int("seed", 0), default=None,
+    t.add_argument("--grains", type=_arg("grains", int, 8, 10_000_000), default=None)
+    t.add_argument("--seed", type=_arg("seed", int, 0), default=None,
                    help="with --periodic: sample.seed of the cloud")
     t.add_argument("--out", required=True)
     t.add_argument("--inertial-number", type=float, default=None)
@@ -407,7 +400,7 @@ def build_parser():
     e.add_argument("--levers", action="store_true",
                    help="with the profile's particle refinement and active zone "
                         "(speed_vs_error.refinement / active_zone)")
-    e.add_argument("--chamber-scale", type=_float_arg("chamber-scale", True), default=1.0,
+    e.add_argument("--chamber-scale", type=_arg("chamber-scale", float, 0, lo_open=True), default=1.0,
                    help="multiply every chamber of the profile by this factor")
     e.set_defaults(func=_estimate)
     return p

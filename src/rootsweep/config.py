@@ -127,10 +127,3 @@ def load(path):
 def sample_defaults():
     """The validated default ``sample`` section."""
     return validate({"sample": {}})["sample"]
-
-
-def check_number(name, value, lo, hi):
-    """A CLI number in (lo, hi]; ConfigError naming the option otherwise."""
-    if not (lo < value <= hi):
-        raise ConfigError(f"{name} = {value} is outside the allowed range ({lo}, {hi}]")
-    return value

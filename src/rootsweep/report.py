@@ -10,7 +10,6 @@ Agreement is stated as what it is: whether the paper's value lies inside our 95 
 whether two intervals overlap, or the relative / absolute difference.
 """
 
-import csv
 import json
 import math
 import os
@@ -264,24 +263,14 @@ def run_rows(ds):
 
 
 def read_benchmark(path):
-    """Mean of each column of a Snakemake benchmark TSV (pandas if present, else csv)."""
-    try:
-        import pandas as pd
-        df = pd.read_csv(path, sep="\t")
-        rec = {c: float(df[c].mean()) if pd.api.types.is_numeric_dtype(df[c])
-               else df[c].iloc[0] for c in df.columns}
-        rec["repeats"] = len(df)
-        return rec
-    except ImportError:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh, delimiter="\t"))
-        rec = {"repeats": len(rows)}
-        for c in rows[0] if rows else []:
-            try:
-                rec[c] = float(np.mean([float(r[c]) for r in rows]))
-            except ValueError:
-                rec[c] = rows[0][c]
-        return rec
+    """Mean of each numeric column of a Snakemake benchmark TSV (pandas: an xarray
+    dependency), the first value of the others, and the number of repeats."""
+    import pandas as pd
+    df = pd.read_csv(path, sep="\t")
+    rec = {c: float(df[c].mean()) if pd.api.types.is_numeric_dtype(df[c])
+           else df[c].iloc[0] for c in df.columns}
+    rec["repeats"] = len(df)
+    return rec
 
 
 def _bench_items(bench_records):

@@ -21,17 +21,14 @@ from numba import njit
 
 @njit(cache=True)
 def stiffnesses(r_i, r_j, ec, alpha_s, alpha_r):
-    """Contact stiffnesses of two spheres, eq. 4: Kn, Ks, Kr."""
+    """Contact stiffnesses, eq. 4: Kn, Ks, Kr of two spheres of radii r_i, r_j; a rigid
+    surface (wall, intruder) takes the sphere's own radius as the other one (r_j = r_i,
+    as Yade's box walls do): Kn = Ec R_p, Kr = alpha_r R_p^2 Ks. The only place eq. 4 is
+    written: the laws, the time steps and the diagnostics all call it (scalars or arrays)."""
     kn = 2.0 * ec * r_i * r_j / (r_i + r_j)  # eq. 4
     ks = alpha_s * kn  # eq. 4
     kr = alpha_r * r_i * r_j * ks  # eq. 4
     return kn, ks, kr
-
-
-@njit(cache=True)
-def surface_normal_stiffness(ec, r_p):
-    """Kn of a sphere on a rigid surface: eq. 4 with the surface radius taken as R_p."""
-    return ec * r_p
 
 
 @njit(cache=True)
@@ -179,13 +176,11 @@ def sphere_surface(gap, nx, ny, nz, r_p,
     if gap >= 0.0:
         return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     delta = -gap
-    kn = surface_normal_stiffness(ec, r_p)
-    fn = kn * delta  # eq. 1 with R_surface = R_p
+    kn, ks, kr = stiffnesses(r_p, r_p, ec, alpha_s, alpha_r)  # eq. 4, R_surface = R_p
+    fn = kn * delta  # eq. 1
     if not frictional:
         return (True, delta, fn * nx, fn * ny, fn * nz, 0.0, 0.0, 0.0,
                 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    ks = alpha_s * kn
-    kr = alpha_r * r_p * r_p * ks
     a = r_p - 0.5 * delta  # lever arm to the contact point, mid-overlap as for two spheres
     # velocity of the sphere's contact point relative to the surface
     cx = vsx - a * (wy * nz - wz * ny) - surf_vx

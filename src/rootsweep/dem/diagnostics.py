@@ -9,7 +9,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .contact_law import stiffnesses, surface_normal_stiffness
+from .contact_law import stiffnesses
 from .walls import ABSENT, wall_areas, wall_gap
 
 
@@ -66,7 +66,7 @@ def contact_table(system):
     """Active contacts of a System as a dict of arrays (original particle ids in i/j)."""
     s = system
     ci, cj, delta, branch, shear, roll = active_contacts(s.pos, s.rad, s.row, s.pj, s.hist)
-    kn = 2.0 * s.law.Ec * s.rad[ci] * s.rad[cj] / (s.rad[ci] + s.rad[cj])
+    kn = stiffnesses(s.rad[ci], s.rad[cj], s.law.Ec, 0.0, 0.0)[0]  # Kn only
     fn = kn * delta
     normal = branch / np.linalg.norm(branch, axis=1)[:, None] if len(ci) else branch
     force = fn[:, None] * normal + shear
@@ -98,7 +98,7 @@ def wall_contacts(pos, rad, wall_pos, wall_mode, ec):
                 pi[q] = i
                 pw[q] = w
                 ov[q] = -g
-                fm[q] = -g * surface_normal_stiffness(ec, rad[i])
+                fm[q] = -g * stiffnesses(rad[i], rad[i], ec, 0.0, 0.0)[0]  # Kn only
                 q += 1
     return pi, pw, ov, fm
 
@@ -116,7 +116,7 @@ def elastic_energy(system):
     s = system
     c = contact_table(s)
     ri, rj = s.rad[c["index_i"]], s.rad[c["index_j"]]
-    kn, ks, kr = stiffnesses_np(ri, rj, s.law)
+    kn, ks, kr = stiffnesses(ri, rj, s.law.Ec, s.law.alpha_s, s.law.alpha_r)
     e = 0.5 * np.sum(kn * c["overlap"] ** 2)
     if ks.size and s.law.alpha_s > 0:
         e += 0.5 * np.sum(np.einsum("ij,ij->i", c["shear_force"], c["shear_force"]) / ks)
@@ -125,13 +125,6 @@ def elastic_energy(system):
     pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
     e += 0.5 * np.sum(fm * ov)
     return float(e)
-
-
-def stiffnesses_np(ri, rj, law):
-    kn = 2.0 * law.Ec * ri * rj / (ri + rj)
-    ks = law.alpha_s * kn
-    kr = law.alpha_r * ri * rj * ks
-    return kn, ks, kr
 
 
 def unbalanced_force_ratio(system):

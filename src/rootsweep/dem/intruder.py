@@ -29,6 +29,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .contact_law import stiffnesses
+
 (I_ACTIVE, I_AX, I_AY, I_ZTIP, I_R, I_TAN, I_ZTOP, I_VTIP, I_VSHAFT, I_REP,
  I_CS, I_CZ, I_CREF, I_CTOP, I_CPUSH, I_K) = range(16)
 NINTR = 16
@@ -176,6 +178,6 @@ def intruder_contacts(pos, rad, intr, ec):
         if gap < 0.0:
             idx[c] = i
             tip[c] = on_tip
-            fn[c] = -gap * ec * rad[i]  # Kn = Ec R_p (contact_law.surface_normal_stiffness)
+            fn[c] = -gap * stiffnesses(rad[i], rad[i], ec, 0.0, 0.0)[0]  # eq. 4, Kn only
             c += 1
     return idx[:c], tip[:c], fn[:c]

@@ -38,7 +38,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from .contact_law import sphere_sphere, surface_normal_stiffness
+from .contact_law import sphere_sphere, sphere_surface, stiffnesses
 from .integrator import kick_drift
 from .intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_REP,
                        I_VTIP, I_ZTIP, I_ZTOP, NACC, REP_ANALYTIC)
@@ -272,7 +272,7 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
             ri = rad[i]
             if ovr[i] > omax:
                 omax = ovr[i]
-            # frictionless walls: normal force only
+            # frictionless walls: the sphere-surface law (eqs. 1 and 4) without friction
             for w in range(6):
                 if wall_on[w] == 0:
                     continue
@@ -280,24 +280,19 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                 side = w % 2
                 gap = wall_gap(pos[i, a], ri, wall_pos[w], side)
                 if gap < 0.0:
-                    kw = surface_normal_stiffness(ec, ri)
-                    fw = -kw * gap  # eq. 1, along the wall's inward normal
-                    if side == 0:
-                        if a == 0:
-                            fx += fw
-                        elif a == 1:
-                            fy += fw
-                        else:
-                            fz += fw
-                    else:
-                        if a == 0:
-                            fx -= fw
-                        elif a == 1:
-                            fy -= fw
-                        else:
-                            fz -= fw
-                    b_wf[b, w] += fw
-                    b_wk[b, w] += kw
+                    sgn = 1.0 if side == 0 else -1.0  # the wall's normal, towards the grain
+                    nx = sgn if a == 0 else 0.0
+                    ny = sgn if a == 1 else 0.0
+                    nz = sgn if a == 2 else 0.0
+                    wfx, wfy, wfz = sphere_surface(
+                        gap, nx, ny, nz, ri, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, dt, ec, alpha_s, alpha_r, tan_phi,
+                        eta_r, False, False)[2:5]
+                    fx += wfx
+                    fy += wfy
+                    fz += wfz
+                    b_wf[b, w] += wfx * nx + wfy * ny + wfz * nz  # the force's magnitude
+                    b_wk[b, w] += stiffnesses(ri, ri, ec, alpha_s, alpha_r)[0]  # the servo's
                     if -gap / ri > omax:
                         omax = -gap / ri
             if has_intruder:

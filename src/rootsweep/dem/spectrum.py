@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 from scipy.sparse.linalg import LinearOperator, eigsh
 
-from .contact_law import stiffnesses, surface_normal_stiffness
+from .contact_law import stiffnesses
 from .intruder import I_ACTIVE, I_AX, I_AY, I_CS, I_R, I_REP, REP_CHAIN, intruder_gap
 from .sphere_chain import chain_index_range, chain_layout
 from .walls import ABSENT, wall_gap
@@ -118,14 +118,16 @@ def stiffness_product(x, pos, rad, sqrt_inv_m, sqrt_inv_i, row, pj, ec, alpha_s,
             if wall_mode[w] == ABSENT:
                 continue
             if wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2) < 0.0:
-                y[i, w // 2] += surface_normal_stiffness(ec, rad[i]) * q[i, w // 2]
+                y[i, w // 2] += stiffnesses(rad[i], rad[i], ec, alpha_s, alpha_r)[0] * q[i, w // 2]
         if intr[I_ACTIVE] != 0.0:
             gap, nx, ny, nz, _ = intruder_gap(pos[i, 0], pos[i, 1], pos[i, 2], rad[i], intr)
             if gap < 0.0:
                 # the grain on a held rigid surface; n points from the surface to the grain
-                kn = surface_normal_stiffness(ec, rad[i])
-                ks = alpha_s * kn if shear else 0.0
-                kr = alpha_r * rad[i] * rad[i] * ks if rolling else 0.0
+                kn, ks, kr = stiffnesses(rad[i], rad[i], ec, alpha_s, alpha_r)
+                if not shear:
+                    ks = 0.0
+                if not rolling:
+                    kr = 0.0
                 _contact_product(y, i, i, q, nx, ny, nz, 0.0, rad[i] + 0.5 * gap,
                                  kn, ks, kr, True)
             if intr[I_REP] == REP_CHAIN:

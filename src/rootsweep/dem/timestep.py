@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .contact_law import stiffnesses, surface_normal_stiffness
+from .contact_law import stiffnesses
 from .intruder import I_ACTIVE, I_AX, I_AY, I_CS, I_R, I_REP, REP_CHAIN, intruder_gap
 from .sphere_chain import chain_index_range, chain_layout
 from .walls import ABSENT, wall_gap
@@ -85,14 +85,16 @@ def gershgorin_rows(pos, rad, inv_m, inv_i, row, pj, shift, length, margin, ec, 
             if wall_mode[w] == ABSENT:
                 continue
             if wall_gap(pos[i, w // 2], rad[i], wall_pos[w], w % 2) < margin:
-                ru[i] += surface_normal_stiffness(ec, rad[i]) * inv_m[i]
+                ru[i] += stiffnesses(rad[i], rad[i], ec, alpha_s, alpha_r)[0] * inv_m[i]
         if intr[I_ACTIVE] != 0.0:
             gap = intruder_gap(pos[i, 0], pos[i, 1], pos[i, 2], rad[i], intr)[0]
             if gap < margin:
                 # a rigid frictional surface: the grain's own rows only (the body is held)
-                kn = surface_normal_stiffness(ec, rad[i])
-                ks = alpha_s * kn if shear else 0.0
-                kr = alpha_r * rad[i] * rad[i] * ks if rolling else 0.0
+                kn, ks, kr = stiffnesses(rad[i], rad[i], ec, alpha_s, alpha_r)
+                if not shear:
+                    ks = 0.0
+                if not rolling:
+                    kr = 0.0
                 a = rad[i] - 0.5 * max(-gap, 0.0)
                 u, w = _contact_rows(a, 0.0, inv_m[i], 0.0, inv_i[i], 0.0, kn, ks, kr)
                 ru[i] += u
@@ -148,9 +150,11 @@ def a_priori_time_step(rad, density, law, coordination, rolling=True):
         for r_j in (rmin, rmax):
             m_i = 4.0 / 3.0 * math.pi * density * r_i ** 3
             m_j = 4.0 / 3.0 * math.pi * density * r_j ** 3
-            kn = 2.0 * law.Ec * r_i * r_j / (r_i + r_j)
-            ks = law.alpha_s * kn if law.tan_phi > 0 else 0.0
-            kr = law.alpha_r * r_i * r_j * law.alpha_s * kn if (rolling and law.eta_r > 0) else 0.0
+            kn, ks, kr = stiffnesses(r_i, r_j, law.Ec, law.alpha_s, law.alpha_r)
+            if not law.tan_phi > 0:
+                ks = 0.0
+            if not (rolling and law.eta_r > 0):
+                kr = 0.0
             i_i = 0.4 * m_i * r_i ** 2
             i_j = 0.4 * m_j * r_j ** 2
             u, w = _contact_rows(r_i, r_j, 1 / m_i, 1 / m_j, 1 / i_i, 1 / i_j, kn, ks, kr)

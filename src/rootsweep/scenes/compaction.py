@@ -8,11 +8,6 @@ from ..dem import diagnostics as dg
 from ..dem.system import ContactLaw, InstabilityError, System, Walls
 
 
-def servo_box(system, pressure):
-    system.walls.servo(pressure)
-    return system
-
-
 def is_equilibrated(system, pressure, stress_tol=0.01, unbalanced_tol=0.01):
     """Every wall within stress_tol of the target and unbalanced force below unbalanced_tol."""
     sig = dg.wall_stresses(system)
