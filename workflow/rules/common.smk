@@ -3,14 +3,16 @@
 import copy
 
 from rootsweep.config import validate as validate_sections
-from rootsweep.scenes.penetration import density_scale_for
+from rootsweep.scenes.penetration import density_scale_for, inertial_number
 from rootsweep.scenes.refinement import refinement_radius
 from rootsweep.scenes.sample import tall_chamber
 from rootsweep.workflow import fmt
 
 # the package's own schema checks the sample and penetration sections at once (key + range)
-validate_sections({"sample": copy.deepcopy(config["sample"]),
-                   "penetration": copy.deepcopy(config["penetration"])})
+# the sections with the package's defaults filled in (the workflow's admissibility rules
+# read these, never defaults of their own)
+CHECKED = validate_sections({"sample": copy.deepcopy(config["sample"]),
+                             "penetration": copy.deepcopy(config["penetration"])})
 _sve = config.get("speed_vs_error", {})
 validate_sections({"sample": dict(copy.deepcopy(config["sample"]),
                                   refinement=copy.deepcopy(_sve.get("refinement"))),
@@ -65,9 +67,9 @@ def density_scale_at(ratio, velocity=None):
     target = config["sweep"].get("inertial_target")
     if not target:
         return MSCALE
-    smp = config["sample"]
+    smp = CHECKED["sample"]
     return density_scale_for(V0 if velocity is None else float(velocity), float(ratio) * D50,
-                             D50, smp.get("density", 2650.0), smp.get("pressure", 1e5),
+                             D50, smp["density"], smp["pressure"],
                              target, config["sweep"].get("max_density_scale", 16.0))
 
 
@@ -164,9 +166,11 @@ SVE_IN_MAIN = bool(SVE.get("in_main", True))
 
 
 def _inertial(ratio, velocity, scale):
-    smp = config["sample"]
-    rho = smp.get("density", 2650.0) * scale
-    return velocity / float(ratio) * math.sqrt(rho / smp.get("pressure", 1e5))  # I = v/D_root D50 sqrt(rho/p)
+    """The inertial number of a run (scenes/penetration.py inertial_number) at the profile's
+    density x scale and pressure."""
+    smp = CHECKED["sample"]
+    return inertial_number(velocity, float(ratio) * D50, D50, smp["density"] * scale,
+                           smp["pressure"])
 
 
 def sve_settings():
