@@ -1,11 +1,16 @@
-"""Glue for the Snakemake scripts: run a `rootsweep` command inside a rule's job.
+"""The one glue module of the Snakemake scripts (workflow/scripts import only this and the
+package's own functions): run a `rootsweep` command inside a rule's job, named inputs and
+params, logging, and the exact `key~value` file names.
 
-Sets NUMBA_NUM_THREADS from the rule's ``threads`` before Numba is imported (every
-``script:`` job is a fresh interpreter), sends the command's output to the rule's log, and
-fails the job with a message pointing at the log when the command fails.
+``run_cli`` sets NUMBA_NUM_THREADS from the rule's ``threads`` before Numba is imported
+(every ``script:`` job is a fresh interpreter), sends the command's output to the rule's
+log, and fails the job with a message pointing at the log when the command fails. In the
+package, not beside the scripts: Snakemake runs a copy of each script from
+.snakemake/scripts/, so a module next to the script would not be importable.
 """
 
 import contextlib
+import logging
 import os
 import sys
 import tempfile
@@ -71,3 +76,43 @@ def config_file(cfg):
         yield path
     finally:
         os.unlink(path)
+
+
+def named(namedlist, name, default=None):
+    """A named input/output/param of a Snakemake rule, or default when the rule has none."""
+    try:
+        return getattr(namedlist, name)
+    except AttributeError:
+        return default
+
+
+def as_list(v):
+    if v is None:
+        return []
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+        return [v]
+    return list(v)
+
+
+@contextlib.contextmanager
+def logged(sm):
+    """Send logging, stdout and stderr to snakemake.log[0]; log any exception, then re-raise."""
+    path = sm.log[0] if len(sm.log) else None
+    if path is None:
+        yield logging.getLogger("rootsweep")
+        return
+    with open(path, "a") as fh, contextlib.redirect_stdout(fh), contextlib.redirect_stderr(fh):
+        handler = logging.StreamHandler(fh)
+        handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+        root = logging.getLogger()
+        root.addHandler(handler)
+        root.setLevel(logging.INFO)
+        logging.captureWarnings(True)
+        try:
+            yield logging.getLogger("rootsweep")
+        except BaseException:
+            logging.getLogger("rootsweep").exception("failed")
+            raise
+        finally:
+            root.removeHandler(handler)
+            handler.flush()

@@ -16,7 +16,7 @@ Expects (names of the rule's input/output/params/log):
     log[0]                      log file (logging, stdout, stderr)
 """
 
-from rootsweep.smk import as_list, logged, named
+from rootsweep.workflow import as_list, logged, named
 from rootsweep.analysis.summary import analyse
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)

@@ -1,5 +1,5 @@
 """Snakemake script: the chamber study's runs -> output.analysis (HDF5) and its figures."""
-from rootsweep.smk import as_list, logged, named
+from rootsweep.workflow import as_list, logged, named
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:

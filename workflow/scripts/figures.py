@@ -15,7 +15,7 @@ Expects:
 """
 from pathlib import Path
 
-from rootsweep.smk import as_list, logged, named
+from rootsweep.workflow import as_list, logged, named
 from rootsweep import plots
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)

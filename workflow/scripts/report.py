@@ -11,7 +11,7 @@ Expects:
 """
 from pathlib import Path
 
-from rootsweep.smk import as_list, logged, named
+from rootsweep.workflow import as_list, logged, named
 from rootsweep.report import write_report
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)

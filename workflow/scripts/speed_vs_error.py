@@ -2,7 +2,7 @@
 output.sve (results/analysis/speed_vs_error.h5)."""
 from rootsweep import store
 from rootsweep.analysis.speed_vs_error import collect
-from rootsweep.smk import logged
+from rootsweep.workflow import logged
 
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:

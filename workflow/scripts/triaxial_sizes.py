@@ -1,6 +1,6 @@
 """Snakemake script: the triaxial_sizes tests -> results/analysis/triaxial_sizes.h5 and its
 figures (angles against sample size; the curves of the largest sample of each kind)."""
-from rootsweep.smk import as_list, logged
+from rootsweep.workflow import as_list, logged
 from rootsweep.analysis.triaxial import size_series, size_table
 from rootsweep import plots
 
