@@ -104,33 +104,31 @@ def spring_forces(nx, ny, nz, delta, kn, ks, kr, rmin_roll,
 
 
 @njit(cache=True)
-def sphere_sphere(xi, yi, zi, xj, yj, zj, r_i, r_j,
-                  vxi, vyi, vzi, vxj, vyj, vzj,
-                  wxi, wyi, wzi, wxj, wyj, wzj,
-                  fsx, fsy, fsz, mrx, mry, mrz,
-                  dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
-    """Full sphere-sphere contact.
-
-    Returns (touching, delta, F on j (3), torque on i (3), torque on j (3), fs (3), mr (3)).
-    When the spheres do not overlap, ``touching`` is False and the springs are reset
-    (the contact ends when the overlap vanishes, as in the paper).
-    """
+def sphere_pair_geometry(xi, yi, zi, xj, yj, zj, r_i, r_j):
+    """Geometry of two spheres: (touching, overlap delta, unit normal from i to j (3), lever
+    arms a_i, a_j from the centres to the contact point at mid-overlap)."""
     dx = xj - xi
     dy = yj - yi
     dz = zj - zi
     d2 = dx * dx + dy * dy + dz * dz
     rs = r_i + r_j
     if d2 >= rs * rs:
-        return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     d = math.sqrt(d2)
     inv = 1.0 / d
-    nx = dx * inv
-    ny = dy * inv
-    nz = dz * inv
     delta = rs - d
-    a_i = r_i - 0.5 * delta
-    a_j = r_j - 0.5 * delta
+    return True, delta, dx * inv, dy * inv, dz * inv, r_i - 0.5 * delta, r_j - 0.5 * delta
+
+
+@njit(cache=True)
+def sphere_pair_law(delta, nx, ny, nz, a_i, a_j, r_i, r_j,
+                    vxi, vyi, vzi, vxj, vyj, vzj,
+                    wxi, wyi, wzi, wxj, wyj, wzj,
+                    fsx, fsy, fsz, mrx, mry, mrz,
+                    dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
+    """The contact law (eqs. 1-4) of a touching pair with this geometry (sphere_pair_geometry).
+
+    Returns (F on j (3), torque on i (3), torque on j (3), fs (3), mr (3))."""
     # contact-point velocities: v_i + w_i x (a_i n),  v_j + w_j x (-a_j n)
     cix = vxi + a_i * (wyi * nz - wzi * ny)
     ciy = vyi + a_i * (wzi * nx - wxi * nz)
@@ -152,9 +150,33 @@ def sphere_sphere(xi, yi, zi, xj, yj, zj, r_i, r_j,
     cy = nz * fsx - nx * fsz
     cz = nx * fsy - ny * fsx
     # torque on i: (a_i n) x (-F) - mr ; on j: (-a_j n) x F + mr
-    return (True, delta, fx, fy, fz,
+    return (fx, fy, fz,
             -a_i * cx - mrx, -a_i * cy - mry, -a_i * cz - mrz,
             -a_j * cx + mrx, -a_j * cy + mry, -a_j * cz + mrz,
+            fsx, fsy, fsz, mrx, mry, mrz)
+
+
+@njit(cache=True)
+def sphere_sphere(xi, yi, zi, xj, yj, zj, r_i, r_j,
+                  vxi, vyi, vzi, vxj, vyj, vzj,
+                  wxi, wyi, wzi, wxj, wyj, wzj,
+                  fsx, fsy, fsz, mrx, mry, mrz,
+                  dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
+    """Full sphere-sphere contact: the geometry, then the law where the spheres touch.
+
+    Returns (touching, delta, F on j (3), torque on i (3), torque on j (3), fs (3), mr (3)).
+    When the spheres do not overlap, ``touching`` is False and the springs are reset
+    (the contact ends when the overlap vanishes, as in the paper).
+    """
+    touch, delta, nx, ny, nz, a_i, a_j = sphere_pair_geometry(xi, yi, zi, xj, yj, zj, r_i, r_j)
+    if not touch:
+        return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, fsx, fsy, fsz, mrx, mry, mrz) = sphere_pair_law(
+        delta, nx, ny, nz, a_i, a_j, r_i, r_j, vxi, vyi, vzi, vxj, vyj, vzj,
+        wxi, wyi, wzi, wxj, wyj, wzj, fsx, fsy, fsz, mrx, mry, mrz,
+        dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+    return (True, delta, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz,
             fsx, fsy, fsz, mrx, mry, mrz)
 
 

@@ -38,7 +38,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
-from .contact_law import sphere_sphere, sphere_surface, stiffnesses
+from .contact_law import sphere_pair_geometry, sphere_pair_law, sphere_surface, stiffnesses
 from .integrator import kick_drift
 from .intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_REP,
                        I_VTIP, I_ZTIP, I_ZTOP, NACC, REP_ANALYTIC)
@@ -111,18 +111,15 @@ def pair_contact(k, hist, out, xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vx
     overlap, with its springs (hist[k]) and the reaction on j (out[k]: force, torque) stored;
     apart, the contact has ended and slot k is cleared. Returns (touching, overlap, force on
     j (3), torque on i (3))."""
-    dx = xj - xi
-    dy = yj - yi
-    dz = zj - zi
-    rs = ri + rj
-    if dx * dx + dy * dy + dz * dz >= rs * rs:
+    touch, delta, nx, ny, nz, a_i, a_j = sphere_pair_geometry(xi, yi, zi, xj, yj, zj, ri, rj)
+    if not touch:
         for c in range(6):
             hist[k, c] = 0.0
             out[k, c] = 0.0
         return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    (touch, delta, cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
-     fsx, fsy, fsz, mrx, mry, mrz) = sphere_sphere(
-        xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vxj, vyj, vzj,
+    (cfx, cfy, cfz, tix, tiy, tiz, tjx, tjy, tjz,
+     fsx, fsy, fsz, mrx, mry, mrz) = sphere_pair_law(
+        delta, nx, ny, nz, a_i, a_j, ri, rj, vxi, vyi, vzi, vxj, vyj, vzj,
         wxi, wyi, wzi, wxj, wyj, wzj,
         hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
         dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
@@ -138,7 +135,7 @@ def pair_contact(k, hist, out, xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vx
     out[k, 3] = tjx
     out[k, 4] = tjy
     out[k, 5] = tjz
-    return touch, delta, cfx, cfy, cfz, tix, tiy, tiz
+    return True, delta, cfx, cfy, cfz, tix, tiy, tiz
 
 
 @njit(cache=True, inline="always")
