@@ -174,12 +174,11 @@ def run_bench(particles, steps, threads=None, seed=0, progress=None, repeat=3,
     system.walls.servo(PRESSURE)
     if eta_r is not None:
         system.law = dataclasses.replace(system.law, eta_r=float(eta_r))
-        system.rolling = system.law.rolling
     if free_top:
         system.walls.fix([5])
         system.walls.pos[5] = float((system.pos[:, 2] + system.rad).max()) + 20 * system.skin
     if not switches:
-        system.rolling = system.law.alpha_r > 0.0 and system.law.alpha_s > 0.0
+        system.force_rolling = system.law.alpha_r > 0.0 and system.law.alpha_s > 0.0
         system.skip_unreached_walls = False
     system.run(1)  # touch every array once (page faults) before timing
     walls = []

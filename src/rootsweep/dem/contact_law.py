@@ -157,30 +157,6 @@ def sphere_pair_law(delta, nx, ny, nz, a_i, a_j, r_i, r_j,
 
 
 @njit(cache=True)
-def sphere_sphere(xi, yi, zi, xj, yj, zj, r_i, r_j,
-                  vxi, vyi, vzi, vxj, vyj, vzj,
-                  wxi, wyi, wzi, wxj, wyj, wzj,
-                  fsx, fsy, fsz, mrx, mry, mrz,
-                  dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling):
-    """Full sphere-sphere contact: the geometry, then the law where the spheres touch.
-
-    Returns (touching, delta, F on j (3), torque on i (3), torque on j (3), fs (3), mr (3)).
-    When the spheres do not overlap, ``touching`` is False and the springs are reset
-    (the contact ends when the overlap vanishes, as in the paper).
-    """
-    touch, delta, nx, ny, nz, a_i, a_j = sphere_pair_geometry(xi, yi, zi, xj, yj, zj, r_i, r_j)
-    if not touch:
-        return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, fsx, fsy, fsz, mrx, mry, mrz) = sphere_pair_law(
-        delta, nx, ny, nz, a_i, a_j, r_i, r_j, vxi, vyi, vzi, vxj, vyj, vzj,
-        wxi, wyi, wzi, wxj, wyj, wzj, fsx, fsy, fsz, mrx, mry, mrz,
-        dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
-    return (True, delta, fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz,
-            fsx, fsy, fsz, mrx, mry, mrz)
-
-
-@njit(cache=True)
 def sphere_surface(gap, nx, ny, nz, r_p,
                    vsx, vsy, vsz, wx, wy, wz, surf_vx, surf_vy, surf_vz,
                    fsx, fsy, fsz, mrx, mry, mrz,

@@ -11,7 +11,7 @@ import math
 
 from numba import njit
 
-from .contact_law import sphere_sphere, sphere_surface
+from .contact_law import sphere_pair_geometry, sphere_pair_law, sphere_surface
 from .intruder import (I_AX, I_AY, I_CS, I_K, I_R, I_REP, I_VSHAFT, I_VTIP, KEY_CONE,
                        REP_CHAIN, SLOT, intruder_gap)
 from .sphere_chain import chain_index_range, chain_layout, find_slot, release_slots
@@ -114,26 +114,27 @@ def intruder_on_grain(px, py, pz, r_p, vx, vy, vz, wx, wy, wz, intr, hrow,
             overflow = 1
             continue
         bs = SLOT * qs
-        (touch, delta, cfx, cfy, cfz, _, _, _, tjx, tjy, tjz, s0, s1, s2, m0, m1, m2) = \
-            sphere_sphere(ax, ay, zc, px, py, pz, R, r_p,
-                          0.0, 0.0, vc, vx, vy, vz, 0.0, 0.0, 0.0, wx, wy, wz,
-                          hrow[bs], hrow[bs + 1], hrow[bs + 2],
-                          hrow[bs + 3], hrow[bs + 4], hrow[bs + 5],
-                          dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
+        touch, delta, nx, ny, nz, a_c, a_g = sphere_pair_geometry(ax, ay, zc, px, py, pz, R, r_p)
+        if not touch:  # apart: the contact has ended, its springs are cleared
+            _keep_springs(hrow, bs, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+            continue
+        (cfx, cfy, cfz, _, _, _, tjx, tjy, tjz, s0, s1, s2, m0, m1, m2) = sphere_pair_law(
+            delta, nx, ny, nz, a_c, a_g, R, r_p, 0.0, 0.0, vc, vx, vy, vz, 0.0, 0.0, 0.0,
+            wx, wy, wz, hrow[bs], hrow[bs + 1], hrow[bs + 2], hrow[bs + 3], hrow[bs + 4],
+            hrow[bs + 5], dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
         _keep_springs(hrow, bs, s0, s1, s2, m0, m1, m2)
-        if touch:
-            fx += cfx  # the force on j, the grain
-            fy += cfy
-            fz += cfz
-            tx += tjx
-            ty += tjy
-            tz += tjz
-            sfx -= cfx
-            sfy -= cfy
-            sfz -= cfz
-            nshaft += 1.0
-            ratio = delta / min(r_p, R)
-            if ratio > worst:
-                worst = ratio
+        fx += cfx  # the force on j, the grain
+        fy += cfy
+        fz += cfz
+        tx += tjx
+        ty += tjy
+        tz += tjz
+        sfx -= cfx
+        sfy -= cfy
+        sfz -= cfz
+        nshaft += 1.0
+        ratio = delta / min(r_p, R)
+        if ratio > worst:
+            worst = ratio
     return (fx, fy, fz, tx, ty, tz, tfx, tfy, tfz, sfx, sfy, sfz, ntip, nshaft, worst,
             overflow)

@@ -163,6 +163,13 @@ class System(ParticleViews):
          dt = safety x 2 / sqrt(lambda_max) of the network (Lanczos), re-solved as it changes
     """
 
+    @property
+    def rolling(self):
+        """Whether the kernel computes the rolling spring: the law's own switch
+        (ContactLaw.rolling), so a new law brings its own, unless ``force_rolling`` is set
+        (the benchmark without physics switches)."""
+        return self.law.rolling if self.force_rolling is None else bool(self.force_rolling)
+
     def __init__(self, pos, rad, density=2650.0, law=None, walls=None, damping=0.2,
                  dt=None, safety=0.5, coordination=12.0, skin=None, max_overlap=0.5,
                  servo_gain=0.3, servo_max_step=None, vel=None, omg=None, ids=None,
@@ -186,7 +193,7 @@ class System(ParticleViews):
         check_range("max_overlap", max_overlap, 0, 1, lo_open=True)
         self.density = float(density)
         self.damping = float(damping)
-        self.rolling = self.law.rolling
+        self.force_rolling = None  # a benchmark's override of the law's rolling switch
         self.walls = walls if walls is not None else Walls.none()
         self.pos = pos.copy()
         self.rad = rad.copy()

@@ -226,7 +226,6 @@ class Compaction:
                 f"sample.D_chamber (walls loosen the packing near them).")
         # 3. restore the contact friction and re-equilibrate
         s.law = law_from(smp["contact"])
-        s.rolling = s.law.rolling
         while not self._chunk(s, "friction restored")[0]:
             pass
         self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps, dg.porosity(s)))
