@@ -122,6 +122,7 @@ properties:
     additionalProperties: false
     properties:
       force_ratios: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "ratios of <F_tip>/<F_particles> (paper: 0.03, 6.8)"}
+      chamber_study: {type: array, maxItems: 1, items: {type: string}, description: "a stored chamber-study analysis file (e.g. docs/reproduction/chamber/analysis_ratio~6.8.h5) that Fig. 5a and the report draw on; [] for none"}
     required: [force_ratios]
   speed_vs_error:
     type: object

@@ -99,3 +99,41 @@ def test_refinement_error_against_the_seed_spread():
     assert out[("fixed", 1.0)]["error"] == pytest.approx(-1.5 / 10.5)
     assert not out[("fixed", 1.0)]["inside"]
     assert out[("fixed", 1.5)]["inside"]
+
+
+def test_plan_names_every_run_once_and_reads_back():
+    from rootsweep import plan
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5, 20], seeds=[0],
+                 refine_from=10, rref=1.5,
+                 refinement_test=dict(width=5, rref=[1, 1.5], seeds=[0, 1]))
+    rows = plan.study_runs(study, ["growth", "push"], ["fixed", "lateral_servo"])
+    paths = [r["path"] for r in rows]
+    assert len(paths) == len(set(paths))
+    # 3 widths x 2 modes x 2 walls, plus the test: seed 1 and two R_ref per wall (the
+    # unrefined seed-0 growth runs at 5 D_root are already in the series)
+    assert len(rows) == 12 + 2 * 3
+    assert sum(r["role"] == "refinement" for r in rows) == 6
+    for r in rows:
+        kv = name_values(r["path"])
+        assert float(kv["wroot"]) == r["width"] and kv["walls"] == r["walls"]
+        assert (kv["rref"] == "none") == (r["rref"] is None)
+    assert {r["rref"] for r in rows if r["width"] == 20} == {1.5}
+
+
+def test_plan_sample_is_a_slab_of_one_height():
+    from rootsweep import plan
+    smp = {"D50": 0.001, "porosity": 0.41}
+    mt = {"per_root": 2.0, "per_d50": 30.0, "bottom_margin_root": 0.75,
+          "bottom_margin_d50": 3.0}
+    ref = {"factor": 1.5, "max_scale": 3.0, "layers": 4}
+    a = plan.study_sample(smp, mt, ref, 6.8, "root", 1.5, 2, None, 0)
+    b = plan.study_sample(smp, mt, ref, 6.8, "root", 1.5, 20, 1.5, 3)
+    assert a["H_chamber"] == b["H_chamber"]
+    assert a["intruder"]["tip_height"] == b["intruder"]["tip_height"]
+    assert b["D_chamber"] == pytest.approx(20 * 6.8e-3) and b["seed"] == 3
+    assert b["refinement"]["per_root"] == 1.5 and b["refinement"]["per_d50"] == 0.0
+    assert "refinement" not in a and "porosity" in a
+    c = plan.study_sample(smp, mt, ref, 0.1, "d50", 10, 40, 5, 0)
+    assert c["D_chamber"] == pytest.approx(0.040) and c["refinement"]["per_d50"] == 5.0
+    with pytest.raises(ValueError, match="unit"):
+        plan.study_sample(smp, mt, ref, 6.8, "mm", 1.5, 2, None, 0)

@@ -211,6 +211,24 @@ def _extra_ratio_rows(a):
     return rows
 
 
+def pile_rows(a):
+    """Issue 12, item 5: q = a Nq at 40 deg, the measured peak and the critical state for
+    each factor (Meyerhof's table; the factor the paper's 17.75 MPa implies), and the ratio
+    of the growth pressure at the largest ratio to each."""
+    from .analysis.pile_theory import pile_rows as rows_of
+    angles = {"40° (the paper's)": 40.0,
+              f"measured peak ({_triaxial_basis(a, '')})": a.get("friction_angle_deg", math.nan),
+              "measured critical state": a.get("critical_state_angle_deg", math.nan)}
+    p = a.get("largest_ratio_mean_pressure", math.nan)
+    out = []
+    for r in rows_of(angles, p, a.get("pile_a", 0.05e6)):
+        nq = _fmt(r["Nq"], 4) if _finite(r["Nq"]) else "beyond the table"
+        q = f"{_fmt(r['q'] / 1e6, 4)} MPa" if _finite(r["q"]) else "-"
+        ratio = _fmt(r["ratio"], 3) if _finite(r["ratio"]) else "-"
+        out.append((r["description"], f"{r['angle']}: {_fmt(r['phi_deg'], 3)}°", nq, q, ratio))
+    return out
+
+
 def _table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(str(c).replace("|", "/") for c in r) + " |" for r in rows]
@@ -398,6 +416,11 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
              "(log interpolation); the paper's 17.75 MPa corresponds to Nq_max = 355, the "
              "table gives 346 at 40°. Uncertainties are standard errors (blocking) of the "
              "steady means, propagated; slope intervals are 95 % t intervals.", "",
+             "## Pile theory beside the answer", "",
+             f"q = a Nq (eq. 6, a = {_fmt(a.get('pile_a', 0.05e6) / 1e6)} MPa) for two factors; "
+             f"the ratio is the growth pressure at the largest ratio "
+             f"({_fmt(a.get('largest_ratio', math.nan))}) over q.", "",
+             _table(("factor", "friction angle", "Nq", "q", "pressure / q"), pile_rows(a)), "",
              "## Sweep", ""]
     srows = sweep_rows(ds)
     parts.append(_table(("D_root/D50", "mode", "runs (steady / all)", "mean force [N]",

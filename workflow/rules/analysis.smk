@@ -9,6 +9,9 @@ rule analyse:
         triaxial_walls=TRIAX,
         sensitivity_chamber=sensitivity_chamber_runs(),
         sensitivity_velocity=sensitivity_velocity_runs(),
+        # a stored chamber-study analysis (committed under docs/reproduction/chamber/):
+        # Fig. 5a and the report draw on it without rerunning the study
+        chamber_study=config["analysis"].get("chamber_study", []),
     output:
         sweep="results/analysis/sweep.h5",
     log:

@@ -8,6 +8,7 @@ Expects (names of the rule's input/output/params/log):
     input.triaxial_walls        the rigid-wall box's triaxial file, reported beside it
     input.sensitivity_chamber   run files of Fig. 5a, D_chamber/D_root varied (optional)
     input.sensitivity_velocity  run files of Fig. 5b, velocity varied (optional)
+    input.chamber_study         a chamber-study analysis file for Fig. 5a (optional)
     output.sweep                the sweep file to write (results/analysis/sweep.h5)
     params.boundary             D_root/D50 between the two regression regimes (default 1.0)
     params.reduction_ratios     ratios of the growth-vs-push reduction (default [0.1, 6.8])
@@ -31,7 +32,8 @@ with logged(sm) as log:
                  boundary=float(named(sm.params, "boundary", 1.0)),
                  reduction_ratios=tuple(named(sm.params, "reduction_ratios", (0.1, 6.8))),
                  force_ratios=tuple(named(sm.params, "force_ratios", (0.03, 6.8))),
-                 steady=dict(named(sm.params, "steady", {}) or {}))
+                 steady=dict(named(sm.params, "steady", {}) or {}),
+                 chamber_study=as_list(named(sm.input, "chamber_study")))
     log.info("wrote %s: %d ratios; slope small %.3g +/- %.3g, large %.3g +/- %.3g",
              sm.output.sweep, ds.sizes["ratio"], ds.attrs["slope_small"],
              ds.attrs["slope_small_ci95"], ds.attrs["slope_large"],

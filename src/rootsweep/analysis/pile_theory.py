@@ -21,6 +21,12 @@ The table gives N*_q(40 deg) = 346, q = 17.3 MPa: 2.5 % below the paper's 17.75 
 (Nq = 355), which is what reading Meyerhof's log-scale chart by eye gives instead of the
 table. Between tabulated angles we interpolate linearly in log(N*_q) (the curve is close to
 exponential in phi); outside 20-45 deg the result is NaN (no extrapolation).
+
+A second factor, for comparison only: Nq = 10^(3.04 tan phi) (= e^(7.0 tan phi)) gives
+355.6 at 40 deg, q = 17.78 MPa: the factor the paper's 17.75 MPa implies. It is quoted for
+deep foundations and often attributed to Caquot & Kerisel; we could not find and check a
+primary source for it here (issue 12), so it is labelled "the paper's implied factor" and
+never used as the pile-theory line, only shown beside it (``pile_rows``).
 """
 
 import numpy as np
@@ -47,6 +53,38 @@ def nq_max(phi_deg):
     out = np.exp(np.interp(phi, _PHI, _LOG_NQ))
     out = np.where((phi >= _PHI[0]) & (phi <= _PHI[-1]), out, np.nan)
     return float(out) if out.ndim == 0 else out
+
+
+def nq_paper_implied(phi_deg):
+    """Nq = 10^(3.04 tan phi): the closed form matching the paper's Nq(40 deg) = 355 (see the
+    module docstring; not a cited theory)."""
+    phi = np.radians(np.asarray(phi_deg, dtype=float))
+    out = 10.0 ** (3.04 * np.tan(phi))
+    return float(out) if out.ndim == 0 else out
+
+
+#: the factors shown side by side: name -> (Nq(phi), description)
+FACTORS = {
+    "meyerhof": (nq_max, "Meyerhof (1976) maximum N*_q, Das' table (20-45 deg)"),
+    "paper_implied": (nq_paper_implied, "Nq = 10^(3.04 tan phi), the factor the paper's "
+                      "17.75 MPa implies (primary source not verified)"),
+}
+
+
+def pile_rows(angles, pressure=float("nan"), a=A):
+    """Per factor and friction angle: Nq, q = a Nq and pressure / q (the table of issue 12,
+    item 5). angles: mapping label -> phi [deg] (e.g. 40, the measured peak, the critical
+    state); pressure [Pa]: the DEM answer to compare (NaN: no ratio)."""
+    rows = []
+    for key, (fn, what) in FACTORS.items():
+        for label, phi in angles.items():
+            nq = fn(phi) if np.isfinite(phi) else float("nan")
+            q = a * nq
+            rows.append(dict(factor=key, description=what, angle=label, phi_deg=float(phi),
+                             Nq=float(nq), q=float(q),
+                             ratio=float(pressure / q) if np.isfinite(q) and q > 0
+                             else float("nan")))
+    return rows
 
 
 def pile_pressure(phi_deg, a=A):

@@ -160,7 +160,7 @@ def triaxial_attrs(path, prefix):
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
-            steady=None, triaxial_walls_path=None):
+            steady=None, triaxial_walls_path=None, chamber_study=()):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
@@ -171,6 +171,9 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     sensitivity_velocity: run files of Fig. 5a / 5b. boundary: D_root/D50 separating the two
     regression regimes. steady: the steady-state thresholds (a mapping for SteadyRule; None:
     its defaults); only runs that pass enter the table, the fits and the headlines.
+    chamber_study: analysis files of the chamber study (analysis/chamber.py; e.g. the
+    committed docs/reproduction/chamber/ ones), copied in as chamber_* on dim chamber_run
+    (Fig. 5a draws them; attrs chamber_converged_width_<mode>).
     Returns the Dataset (see the store contract in DESIGN.md section 4).
     """
     t0 = time.perf_counter()
@@ -221,7 +224,14 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             attrs["critical_state_angle_deg"], a),
         # the table's range: beyond it the line is NaN (no extrapolation), above q(45 deg)
         pile_table_max_deg=float(max(pile_theory.MEYERHOF_NQ_MAX)),
-        pile_pressure_table_max=pile_theory.pile_pressure(max(pile_theory.MEYERHOF_NQ_MAX), a))
+        pile_pressure_table_max=pile_theory.pile_pressure(max(pile_theory.MEYERHOF_NQ_MAX), a),
+        # the paper's implied factor beside it (pile_theory: comparison only)
+        pile_implied_pressure_40deg=a * pile_theory.nq_paper_implied(40.0),
+        pile_implied_pressure_measured_phi=a * pile_theory.nq_paper_implied(phi)
+        if np.isfinite(phi) else math.nan,
+        pile_implied_pressure_critical_state_phi=a * pile_theory.nq_paper_implied(
+            attrs["critical_state_angle_deg"]) if np.isfinite(attrs["critical_state_angle_deg"])
+        else math.nan)
     ok = np.isfinite(g["mean_pressure"].values)
     if ok.any():
         k = int(np.flatnonzero(ok)[-1])
@@ -298,6 +308,19 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             ds = xr.merge([ds, sds], combine_attrs="override")
             attrs.update(sattrs)
 
+    for k, path in enumerate(chamber_study):
+        if k:
+            raise ValueError("analyse: one chamber-study file at a time (chamber_study)")
+        cds = store.read(path)
+        keep = {f"chamber_{v}": cds[v].rename(run="chamber_run") for v in cds.data_vars
+                if cds[v].dims == ("run",)}
+        ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
+        for key, val in cds.attrs.items():
+            if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
+                                                                "refine_from", "rref"):
+                attrs[f"chamber_{key}"] = val
+        attrs["chamber_source"] = str(path)
+
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),
                   force_ratios=list(force_ratios), bins=bins, a=a,
@@ -305,7 +328,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                               packing=str(packing_path), triaxial=str(triaxial_path),
                               triaxial_walls=str(triaxial_walls_path),
                               sensitivity_chamber=[str(x) for x in sensitivity_chamber],
-                              sensitivity_velocity=[str(x) for x in sensitivity_velocity]))
+                              sensitivity_velocity=[str(x) for x in sensitivity_velocity],
+                              chamber_study=[str(x) for x in chamber_study]))
     run_files = ds.attrs.get("run_files", "{}")
     rates = {}  # every run file -> [particle-steps/s, wall seconds, particles] (report)
     for path in unique_paths(list(run_paths) + list(sensitivity_chamber)

@@ -31,6 +31,54 @@ def _series(ds, mode, walls):
     return keep
 
 
+def from_sweep(sweep):
+    """The chamber-study table stored in a sweep file (chamber_* on dim chamber_run, attrs
+    chamber_*) as the analysis file's Dataset, or None."""
+    names = [v for v in sweep.data_vars if v.startswith("chamber_")
+             and sweep[v].dims == ("chamber_run",)]
+    if not names:
+        return None
+    ds = xr.Dataset({v[len("chamber_"):]: sweep[v].rename(chamber_run="run") for v in names})
+    ds.attrs = {k[len("chamber_"):]: v for k, v in sweep.attrs.items()
+                if k.startswith("chamber_")}
+    return ds
+
+
+def draw_series(ax, ds, mode, unit_label=True):
+    """Pressure against the chamber width of one mode, every boundary type: filled where
+    steady (steady mean, 2 SEM bars), hollow where not (the mean over the study's common
+    depth window); the converged width marked."""
+    unit = "D_{root}" if ds.attrs.get("unit", "root") == "root" else "D_{50}"
+    walls = [b for b in WALL_STYLE if b in set(ds["walls"].values.tolist())]
+    for b in walls:
+        idx = _series(ds, mode, b)
+        if not idx:
+            continue
+        w = ds["width"].values[idx].astype(float)
+        st = ds["steady"].values[idx].astype(bool)
+        pm = np.where(st, ds["steady_mean_pressure"].values[idx],
+                      ds["window_mean_pressure"].values[idx]) / 1e6
+        ps = np.where(st, ds["steady_sem_pressure"].values[idx],
+                      ds["window_sem_pressure"].values[idx]) / 1e6
+        sty = WALL_STYLE[b]
+        ax.plot(w, pm, ls=sty["ls"], color=COLOURS[mode], lw=1)
+        if st.any():
+            ax.errorbar(w[st], pm[st], yerr=2 * ps[st], fmt=sty["marker"], color=COLOURS[mode],
+                        ms=6, capsize=2, label=f"{sty['label']}, steady")
+        if (~st).any():
+            ax.plot(w[~st], pm[~st], sty["marker"], mfc="white", mec=COLOURS[mode], ms=6,
+                    label=f"{sty['label']}, not steady (window mean)")
+    cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
+    if math.isfinite(cw):
+        ax.axvline(cw, color="0.3", lw=0.8, ls=":")
+        ax.text(cw, 0.97, f" converged: {cw:g} ${unit}$", transform=ax.get_xaxis_transform(),
+                va="top", fontsize=8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
+    ax.set_ylabel("tip pressure [MPa]")
+
+
 def fig_chamber(ds, out):
     """(a) growth and (b) push pressure against the chamber width, both boundary types:
     filled where steady (steady mean, 2 SEM bars), hollow where not (the mean over the
@@ -44,32 +92,7 @@ def fig_chamber(ds, out):
         if mode not in modes:
             note(ax, f"no {mode} runs")
             continue
-        for b in walls:
-            idx = _series(ds, mode, b)
-            if not idx:
-                continue
-            w = ds["width"].values[idx].astype(float)
-            st = ds["steady"].values[idx].astype(bool)
-            pm = np.where(st, ds["steady_mean_pressure"].values[idx],
-                          ds["window_mean_pressure"].values[idx]) / 1e6
-            ps = np.where(st, ds["steady_sem_pressure"].values[idx],
-                          ds["window_sem_pressure"].values[idx]) / 1e6
-            sty = WALL_STYLE[b]
-            ax.plot(w, pm, ls=sty["ls"], color=COLOURS[mode], lw=1)
-            ax.errorbar(w[st], pm[st], yerr=2 * ps[st], fmt=sty["marker"], color=COLOURS[mode],
-                        ms=6, capsize=2, label=f"{sty['label']}, steady")
-            if (~st).any():
-                ax.plot(w[~st], pm[~st], sty["marker"], mfc="white", mec=COLOURS[mode], ms=6,
-                        label=f"{sty['label']}, not steady (window mean)")
-        cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
-        if math.isfinite(cw):
-            ax.axvline(cw, color="0.3", lw=0.8, ls=":")
-            ax.text(cw, 0.97, f" converged: {cw:g} ${unit}$", transform=ax.get_xaxis_transform(),
-                    va="top", fontsize=8)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
-        ax.set_ylabel("tip pressure [MPa]")
+        draw_series(ax, ds, mode)
         ax.set_title(f"({'ab'[k]}) {mode}, $D_{{root}}/D_{{50}}$ = {ds.attrs['ratio']:g}",
                      fontsize=10)
     ax = axes[2]

@@ -11,11 +11,37 @@ PANELS = (
 )
 
 
+def _chamber_panel(ax, ds, cds):
+    """(a) from the chamber study (plots/chamber.draw_series, growth), the profile's own
+    sensitivity runs beside it as pressure, the paper's 20 D_root marked."""
+    from .chamber import draw_series
+    draw_series(ax, cds, "growth")
+    name = "sens_chamber_mean_force"
+    if name in ds and np.isfinite(ds[name].values).any():
+        ratio = float(ds.attrs.get("sens_chamber_ratio", cds.attrs.get("ratio", np.nan)))
+        d_root = ratio * float(cds["D50"].values[0])
+        area = np.pi * d_root ** 2 / 4.0
+        x = ds["sensitivity_chamber_ratio"].values
+        ax.plot(x, ds[name].values / area / 1e6, "x", color="0.35", ms=6,
+                label="the profile's own sensitivity runs")
+    ax.axvline(20.0, color="0.5", ls=":", lw=1, label="paper's choice: 20")
+    ax.set_title(f"(a) chamber width, growth, $D_{{root}}/D_{{50}}$ = "
+                 f"{float(cds.attrs.get('ratio', np.nan)):g}", loc="left", fontsize=10)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.18), frameon=False)
+
+
 def fig5_sensitivity(sweep_path, out):
-    """Mean force +/- SEM vs D_chamber/D_root and vs velocity, from the sweep file."""
+    """Mean force +/- SEM vs D_chamber/D_root and vs velocity, from the sweep file; with
+    the chamber study in it (analyse's chamber_study), panel (a) is the study's pressure
+    against the width, both boundary types, out to the paper's 20 D_root."""
+    from .chamber import from_sweep
     ds = read(sweep_path)
-    fig, axes = new_figure(2)
+    cds = from_sweep(ds)
+    fig, axes = new_figure(2, height=3.6 if cds is None else 4.4)
     for ax, (prefix, dim, label, chosen, _), tag in zip(axes, PANELS, "ab"):
+        if tag == "a" and cds is not None:
+            _chamber_panel(ax, ds, cds)
+            continue
         ax.set_xlabel(label)
         ax.set_ylabel("mean force [N]")
         ax.set_title(f"({tag})", loc="left")

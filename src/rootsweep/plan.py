@@ -1,0 +1,93 @@
+"""A profile's chamber study as a table of runs: exact `key~value` file names, the sample
+section of every packing and the runs of every study (workflow/rules/chamber.smk calls
+this; nothing here simulates).
+
+Names: ``results/chamber/packings/ratio~6.8_top~1.5_wroot~5_rref~none_seed~0.h5`` and
+``results/chamber/runs/mode~growth_walls~fixed_<the packing's pairs>.h5``; values are written
+exactly (``workflow.exact``: the shortest text that reads back as the same float) and read
+back with ``workflow.name_values``. ``wroot`` / ``wd50``: the width in D_root or in D50 (the
+study's ``unit``); ``top`` (the tip's depth below the top) and ``rref`` (the refinement
+radius; ``none``: unrefined) are in the same unit.
+"""
+
+from .scenes.sample import tall_chamber
+from .workflow import exact
+
+UNITS = ("root", "d50")
+
+
+def tag(study, width, rref, seed):
+    """The key~value pairs naming one packing of a study."""
+    unit = study.get("unit", "root")
+    if unit not in UNITS:
+        raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
+    return (f"ratio~{exact(study['ratio'])}_top~{exact(study['tip_depth'])}"
+            f"_w{unit}~{exact(width)}_rref~{'none' if rref is None else exact(rref)}"
+            f"_seed~{int(seed)}")
+
+
+def packing_path(study, width, rref, seed):
+    return f"results/chamber/packings/{tag(study, width, rref, seed)}.h5"
+
+
+def run_path(study, mode, walls, width, rref, seed):
+    return f"results/chamber/runs/mode~{mode}_walls~{walls}_{tag(study, width, rref, seed)}.h5"
+
+
+def series_rref(study, width):
+    """R_ref of the width series at `width`: the study's rref from refine_from on, else None."""
+    rf = study.get("refine_from")
+    return study["rref"] if rf is not None and width >= rf else None
+
+
+def study_runs(study, modes, walls):
+    """Every run of one study, as dicts (mode, walls, width, rref, seed, role, path): the
+    width series (role "series": every mode and boundary, each seed) and the refinement test
+    (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
+    width). A run in both keeps its first role."""
+    rows, seen = [], set()
+
+    def add(role, mode, wall, width, rref, seed):
+        path = run_path(study, mode, wall, width, rref, seed)
+        if path not in seen:
+            seen.add(path)
+            rows.append(dict(mode=mode, walls=wall, width=float(width),
+                             rref=None if rref is None else float(rref), seed=int(seed),
+                             role=role, path=path))
+
+    for w in study["widths"]:
+        for seed in study.get("seeds", [0]):
+            for m in modes:
+                for b in walls:
+                    add("series", m, b, w, series_rref(study, w), seed)
+    t = study.get("refinement_test")
+    if t:
+        for b in walls:
+            for k in t["seeds"]:
+                add("refinement", "growth", b, t["width"], None, k)
+            for r in t["rref"]:
+                add("refinement", "growth", b, t["width"], r, 0)
+    return rows
+
+
+def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, seed):
+    """The sample section of one packing: D_chamber = width, the slab's height (the tip
+    `top` below the top, the travel and its margin below: scenes/sample.tall_chamber),
+    the packing seed, and the refinement (R_ref = rref in the unit) when rref is not None.
+    Every length argument is in the unit (D_root or D50); sample["D50"] in m."""
+    if unit not in UNITS:
+        raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
+    d50 = float(sample.get("D50", 0.001))
+    ratio = float(ratio)
+    scale = ratio * d50 if unit == "root" else d50
+    w = float(width) * scale
+    height, tip = tall_chamber(w, ratio * d50, d50, max_travel, tip_depth=float(top) * scale)
+    smp = dict(sample, D_chamber=w, H_chamber=height, seed=int(seed),
+               intruder={"ratio": ratio, "tip_height": tip})
+    if rref is not None:
+        # R_ref = max(per_root D_root, per_d50 D50, D_root / 2 + 2 D50): the study's rref
+        # sets the term of its unit, the other one is off
+        ref = dict(refinement, per_root=0.0, per_d50=0.0)
+        ref["per_root" if unit == "root" else "per_d50"] = float(rref)
+        smp["refinement"] = ref
+    return smp
