@@ -87,6 +87,10 @@ chamber_study:
       # the refinement error: R_ref against the unrefined packing at one width (growth,
       # both walls), the unrefined packings' seeds for the spread
       refinement_test: {width: 5, rref: [1, 1.5, 2], seeds: [0, 1]}
+      # measured: in a 2 D_root rigid box the intruder's volume compresses the slab until
+      # an overlap passes max_overlap (78 MPa at 1.67 D_root of growth): no result
+      refused:
+        - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa after 1.67 D_root of growth: the rigid box cannot hold the intruder's volume"}
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:

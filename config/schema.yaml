@@ -107,6 +107,18 @@ properties:
             seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
             refine_from: {type: [number, "null"], description: "widths from this on are refined with rref (null: none)"}
             rref: {type: number, exclusiveMinimum: 0, maximum: 100, description: "refinement radius R_ref, in the unit"}
+            refused:
+              type: array
+              description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"
+              items:
+                type: object
+                additionalProperties: false
+                properties:
+                  walls: {type: string, enum: [fixed, lateral_servo, servo]}
+                  width: {type: number}
+                  mode: {type: string, enum: [growth, push]}
+                  why: {type: string}
+                required: [walls, width, why]
             refinement_test:
               type: object
               additionalProperties: false

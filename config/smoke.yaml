@@ -40,6 +40,21 @@ triaxial_sizes:
   walls: {chamber_per_d50: [6, 7], seeds: [1, 1]}
 analysis:
   force_ratios: [0.05, 3.0]
+  chamber_study: []
+# the chamber study's rules on tiny slabs (`snakemake -j2 chamber_study`, run by .ci/smoke)
+chamber_study:
+  walls: [fixed, lateral_servo]
+  modes: [growth, push]
+  refinement: {factor: 1.5, max_scale: 2.0, layers: 2}
+  studies:
+    - ratio: 3.0
+      unit: root
+      tip_depth: 1.0
+      widths: [2, 3]
+      seeds: [0]
+      refine_from: 3
+      rref: 1.0
+      refinement_test: {width: 3, rref: [1.0], seeds: [0]}
 bench:
   particles: [2000]
   steps: 100

@@ -137,3 +137,14 @@ def test_plan_sample_is_a_slab_of_one_height():
     assert c["D_chamber"] == pytest.approx(0.040) and c["refinement"]["per_d50"] == 5.0
     with pytest.raises(ValueError, match="unit"):
         plan.study_sample(smp, mt, ref, 6.8, "mm", 1.5, 2, None, 0)
+
+
+def test_refused_cases_are_left_out_of_the_plan():
+    from rootsweep import plan
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5], seeds=[0],
+                 refused=[dict(walls="fixed", width=2, why="overlap")])
+    rows = plan.study_runs(study, ["growth", "push"], ["fixed", "lateral_servo"])
+    assert len(rows) == 6
+    assert not [r for r in rows if r["walls"] == "fixed" and r["width"] == 2]
+    assert plan.refusal(study, "push", "fixed", 2.0) == "overlap"
+    assert plan.refusal(study, "push", "lateral_servo", 2.0) is None

@@ -40,15 +40,28 @@ def series_rref(study, width):
     return study["rref"] if rf is not None and width >= rf else None
 
 
+def refusal(study, mode, walls, width):
+    """The study's reason for not running (mode, walls, width), or None: `refused` entries
+    {walls, width, why} (optionally mode), measured cases that cannot finish (e.g. a rigid
+    box too narrow for the intruder's volume: its overlaps pass max_overlap)."""
+    for r in study.get("refused", []) or []:
+        if r["walls"] == walls and float(r["width"]) == float(width) \
+                and r.get("mode", mode) == mode:
+            return r["why"]
+    return None
+
+
 def study_runs(study, modes, walls):
     """Every run of one study, as dicts (mode, walls, width, rref, seed, role, path): the
     width series (role "series": every mode and boundary, each seed) and the refinement test
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
-    width). A run in both keeps its first role."""
+    width). A run in both keeps its first role; refused runs (``refusal``) are left out."""
     rows, seen = [], set()
 
     def add(role, mode, wall, width, rref, seed):
         path = run_path(study, mode, wall, width, rref, seed)
+        if refusal(study, mode, wall, width) is not None:
+            return
         if path not in seen:
             seen.add(path)
             rows.append(dict(mode=mode, walls=wall, width=float(width),

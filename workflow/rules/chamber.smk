@@ -5,6 +5,7 @@
 # lateral boundary changes); the wide packings refined (R_ref = rref, chosen from the
 # refinement test at one width where the unrefined packing is affordable). File names are
 # key~value pairs, values written exactly (rootsweep.workflow.exact / name_values).
+from rootsweep import plan
 from rootsweep.workflow import exact
 
 CS = config.get("chamber_study") or {}
@@ -39,21 +40,9 @@ def cs_study(ratio):
 
 
 def cs_runs(study):
-    """Every run of one study: the width series (refined from refine_from on, with rref)
-    and the refinement test (unrefined seeds and each R_ref at one width, growth)."""
-    runs = []
-    for w in study["widths"]:
-        rref = study["rref"] if study.get("refine_from") is not None \
-            and w >= study["refine_from"] else None
-        for seed in study.get("seeds", [0]):
-            runs += [cs_run(study, m, b, w, rref, seed)
-                     for m in CS["modes"] for b in CS["walls"]]
-    t = study.get("refinement_test")
-    if t:
-        for b in CS["walls"]:
-            runs += [cs_run(study, "growth", b, t["width"], None, k) for k in t["seeds"]]
-            runs += [cs_run(study, "growth", b, t["width"], r, 0) for r in t["rref"]]
-    return list(dict.fromkeys(runs))
+    """Every run of one study (rootsweep.plan.study_runs: the width series and the
+    refinement test; the study's refused cases left out)."""
+    return [r["path"] for r in plan.study_runs(study, CS["modes"], CS["walls"])]
 
 
 def cs_sample(w):

@@ -20,6 +20,7 @@ of the unrefined packings (seeds), with the seeds' sample standard deviation as 
 an R_ref is inside the spread when |error| <= spread.
 """
 
+import json
 import math
 
 import numpy as np
@@ -201,7 +202,8 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
                     successive_tol=successive_tol,
                     refine_from=float(study["refine_from"])
                     if study.get("refine_from") is not None else math.nan,
-                    rref=float(study.get("rref", math.nan)))
+                    rref=float(study.get("rref", math.nan)),
+                    refused=json.dumps(study.get("refused", []) or []))
     for m, v in conv.items():
         ds.attrs[f"converged_width_{m}"] = float(v["converged_width"])
     return ds

@@ -1,6 +1,7 @@
 """Figures of the chamber-width study: pressure and largest overlap against the width, and
 every run's pressure against depth (to be looked at before any mean is trusted)."""
 
+import json
 import math
 
 import numpy as np
@@ -68,6 +69,11 @@ def draw_series(ax, ds, mode, unit_label=True):
         if (~st).any():
             ax.plot(w[~st], pm[~st], sty["marker"], mfc="white", mec=COLOURS[mode], ms=6,
                     label=f"{sty['label']}, not steady (window mean)")
+    for r in json.loads(ds.attrs.get("refused", "[]") or "[]"):
+        if r.get("mode", mode) == mode and r["walls"] in WALL_STYLE:
+            ax.axvline(float(r["width"]), color=COLOURS[mode], lw=0.6, ls=(0, (1, 3)))
+            ax.text(float(r["width"]), 0.03, f" {r['walls']}: no result\n (see README)",
+                    transform=ax.get_xaxis_transform(), fontsize=7, color="0.3")
     cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
     if math.isfinite(cw):
         ax.axvline(cw, color="0.3", lw=0.8, ls=":")
