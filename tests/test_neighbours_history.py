@@ -174,3 +174,25 @@ def test_action_equals_reaction():
         assert scale > 0
         assert np.abs(s.frc.sum(axis=0)).max() <= 1e-10 * scale
     assert np.abs(angular_momentum(s) - l0).max() <= 1e-10 * scale_l
+
+
+def test_rebuild_stops_on_a_contact_the_list_missed_even_without_springs():
+    """Two frictionless, non-rolling grains (no springs are ever stored for them) farther
+    apart than the skin are not listed; one is then put into contact with the other without
+    a rebuild, as a grain moving more than the skin in one step would be. The rebuild must
+    stop: the pair touched and was never computed. (Counting carried springs alone, as the
+    check did before, passes this case silently: 0 of 0 springs carried.)"""
+    from rootsweep.dem.system import InstabilityError
+    law = ContactLaw(phi_c_deg=0.0, eta_r=0.0)
+    assert not law.rolling and law.tan_phi == 0.0
+    pos = np.array([[0.0, 0.0, 0.0], [3.0 * R, 0.0, 0.0]])
+    s = System(pos, [R, R], law=law, damping=0.0, skin=0.2 * R)
+    assert s.pj.size == 0  # 1 R apart, beyond the skin
+    j = int(np.flatnonzero(s.ids == 1)[0])
+    i = int(np.flatnonzero(s.ids == 0)[0])
+    s.pos[j] = s.pos[i] + np.array([1.9 * R, 0.0, 0.0])  # overlapping by 0.1 R
+    with pytest.raises(InstabilityError, match="missing from the neighbour list"):
+        s.rebuild()
+    # a rebuild after a legitimate step (nothing moved) passes
+    s2 = System(pos, [R, R], law=law, damping=0.0, skin=0.2 * R)
+    s2.rebuild()

@@ -165,6 +165,23 @@ def build_pairs(pos, rad, skin, lo, size, ncell, cell_start, order):
 
 
 @njit(cache=True)
+def touching_in_list(pos, rad, row, pj):
+    """How many pairs of a half list overlap at these positions (every kind of contact:
+    frictionless and non-rolling ones included)."""
+    n = row.shape[0] - 1
+    c = 0
+    for i in range(n):
+        for k in range(row[i], row[i + 1]):
+            j = pj[k]
+            d2 = 0.0
+            for a in range(3):
+                d2 += (pos[j, a] - pos[i, a]) ** 2
+            if d2 < (rad[i] + rad[j]) ** 2:
+                c += 1
+    return c
+
+
+@njit(cache=True)
 def transpose_pairs(row, pj, n):
     """For each particle j, the pair indices k with pj[k] == j (ascending k)."""
     npairs = pj.shape[0]

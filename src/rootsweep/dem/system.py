@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import simulate
-from .cell_list import build_pairs, cell_grid, cell_order, transpose_pairs
+from .cell_list import build_pairs, cell_grid, cell_order, touching_in_list, transpose_pairs
 from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
 from .intruder import A_SHAFT_FZ, A_TIP_FZ, I_K, NACC, SLOT, empty_springs, no_intruder, padded
 from .timestep import a_priori_time_step, critical_time_step
@@ -244,7 +244,8 @@ class System(ParticleViews):
         self.hist = np.zeros((0, NHIST))
         # a restart passes the reference positions of the last build: rebuilding from them
         # reproduces the same order and list, so the continued run is bit-identical
-        self.rebuild(reference=None if pos0 is None else np.array(pos0, dtype=float))
+        self.rebuild(reference=None if pos0 is None else np.array(pos0, dtype=float),
+                     check=False)
         if hist_pairs is not None:
             self.set_history(*hist_pairs)
         self.safety = float(safety)
@@ -347,11 +348,16 @@ class System(ParticleViews):
         return dt_crit, binding
 
     # ------------------------------------------------------------------ neighbour list
-    def rebuild(self, reference=None):
+    def rebuild(self, reference=None, check=True):
         """Sort particles by cell, rebuild the half neighbour list, carry the history.
 
-        The list is built from ``reference`` positions (default: the current ones)."""
+        The list is built from ``reference`` positions (default: the current ones). With
+        ``check`` (every rebuild but the first), the old list must have held every pair that
+        touches now (the new one holds all of them by construction): a touching pair it
+        lacked was a contact never computed, whatever its law (frictionless ones included),
+        and stops the run; so does a spring that is not carried over."""
         n = len(self.rad)
+        touching_before = touching_in_list(self.pos, self.rad, self.row, self.pj) if check else 0
         ref = self.pos if reference is None else reference
         lo, size, ncell = cell_grid(ref, self.rad, self.skin, 8)
         order, cell_start = cell_order(ref, lo, size, ncell)
@@ -364,6 +370,12 @@ class System(ParticleViews):
         row, pj = build_pairs(ref, self.rad, self.skin, lo, size, ncell, cell_start,
                               np.arange(n, dtype=np.int64))
         hist, carried, active = carry_history(self.row, self.pj, self.hist, new_index, row, pj)
+        if check:
+            touching_now = touching_in_list(self.pos, self.rad, row, pj)
+            if touching_now != touching_before:
+                self._blow_up(f"{touching_now - touching_before} touching pairs were missing "
+                              f"from the neighbour list before this rebuild: grains moved "
+                              f"more than the Verlet skin ({self.skin:.3e} m) between builds")
         if carried != active:
             self._blow_up(f"{active - carried} touching pairs were missing from the rebuilt "
                           f"neighbour list: grains moved more than the Verlet skin "
