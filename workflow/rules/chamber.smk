@@ -12,26 +12,6 @@ CS = config.get("chamber_study") or {}
 CS_WALLS = "fixed|lateral_servo|servo"
 
 
-def cs_unit(study):
-    """'root' (widths, tip depth and R_ref in D_root) or 'd50' (in D50)."""
-    return study.get("unit", "root")
-
-
-def cs_tag(study, width, rref, seed):
-    u = cs_unit(study)
-    return (f"ratio~{exact(study['ratio'])}_top~{exact(study['tip_depth'])}"
-            f"_w{u}~{exact(width)}_rref~{'none' if rref is None else exact(rref)}"
-            f"_seed~{int(seed)}")
-
-
-def cs_packing(study, width, rref, seed):
-    return f"results/chamber/packings/{cs_tag(study, width, rref, seed)}.h5"
-
-
-def cs_run(study, mode, walls, width, rref, seed):
-    return f"results/chamber/runs/mode~{mode}_walls~{walls}_{cs_tag(study, width, rref, seed)}.h5"
-
-
 def cs_study(ratio):
     for st in CS.get("studies", []):
         if exact(st["ratio"]) == ratio:
@@ -46,21 +26,10 @@ def cs_runs(study):
 
 
 def cs_sample(w):
-    """The sample section of a study packing (wildcards ratio, top, unit, width, rref, seed)."""
-    ratio = float(w.ratio)
-    scale = ratio * D50 if w.unit == "root" else D50
-    width = float(w.width) * scale
-    height, tip = tall_chamber(width, ratio * D50, D50, config["penetration"].get("max_travel"),
-                               tip_depth=float(w.top) * scale)
-    smp = dict(config["sample"], D_chamber=width, H_chamber=height, seed=int(w.seed),
-               intruder={"ratio": ratio, "tip_height": tip})
-    if w.rref != "none":
-        # R_ref = max(per_root D_root, per_d50 D50, D_root / 2 + 2 D50): the study's rref
-        # sets the term of its unit, the other one is off
-        ref = dict(CS["refinement"], per_root=0.0, per_d50=0.0)
-        ref["per_root" if w.unit == "root" else "per_d50"] = float(w.rref)
-        smp["refinement"] = ref
-    return smp
+    """The sample section of a study packing (rootsweep.plan.study_sample)."""
+    return plan.study_sample(config["sample"], config["penetration"].get("max_travel"),
+                             CS["refinement"], w.ratio, w.unit, w.top, w.width,
+                             None if w.rref == "none" else w.rref, w.seed)
 
 
 rule compact_chamber:
