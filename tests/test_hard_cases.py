@@ -4,13 +4,14 @@ The samples are small and compacted to loose tolerances (stress within 5 %, unba
 force 0.1, porosity 0.45) so that CI can afford them; what is tested is numerical
 robustness, not the physics of the steady state."""
 
+import math
+
 import numpy as np
 import pytest
 
 from rootsweep import config as cfgmod
 from rootsweep.dem import diagnostics as dg
 from rootsweep.dem.intruder import I_ZTIP, intruder_gap
-from rootsweep.dem.system import InstabilityError
 from rootsweep.scenes.penetration import penetrate
 from rootsweep.scenes.sample import compact
 
@@ -22,6 +23,18 @@ def loose_sample(d_chamber, ratio, seed=0):
         "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
     s, _ = compact(cfg["sample"])
     return s
+
+
+def overlap_scale(s, records, f_before):
+    """The largest overlap the law allows for the forces of the run (eq. 4: Kn >= Ec r_min
+    for every pair and for a rigid surface, so overlap / R <= F / (Ec r_min^2)): the largest
+    contact force is at most the grains' own before the run plus the intruder's largest
+    force, all of it on one contact of the cone (F_tip / sin(half angle)) or of the shaft."""
+    from rootsweep.dem.intruder import I_TAN
+    sin_a = math.sin(math.atan(s.intr[I_TAN]))
+    f = f_before + (np.abs(records["tip_force"]).max() / sin_a
+                    + np.abs(records["shaft_force"]).max())
+    return f / (s.law.Ec * s.rad.min() ** 2)
 
 
 @pytest.fixture(scope="module")
@@ -39,9 +52,12 @@ def test_tip_much_smaller_than_the_grains(tiny_tip_sample):
     s = tiny_tip_sample
     z0 = s.intr[I_ZTIP]
     depth = 0.3 * (z0 - s.walls.pos[4])
+    f_before = dg.contact_table(s)["normal_force"].max()
     r = penetrate(s, 1e-3, "growth", 1.0, depth, record_every=200)
     assert np.all(np.isfinite(r["pressure"]))
-    assert r["records"]["max_overlap"].max() < s.max_overlap
+    # the overlaps are those of the forces the run measured (measured: 0.0082 against a
+    # scale of 0.019), not merely below the stop at max_overlap = 0.5
+    assert r["records"]["max_overlap"].max() <= overlap_scale(s, r["records"], f_before)
     assert r["records"]["depth"][-1] == pytest.approx(depth, rel=1e-2)
     for i in range(s.n):
         gap = intruder_gap(s.pos[i, 0], s.pos[i, 1], s.pos[i, 2], s.rad[i], s.intr)[0]
@@ -50,18 +66,23 @@ def test_tip_much_smaller_than_the_grains(tiny_tip_sample):
 
 
 def test_fast_intruder_is_stable_or_stopped(tiny_tip_sample):
-    """10 m/s (dynamic regime): bounded kinetic energy and overlaps at the computed time step,
-    or a clear error naming the velocity."""
+    """10 m/s (dynamic regime, I ~ 50): the run completes at the computed time step, its
+    overlaps are those of its measured forces and the grains' kinetic energy stays below
+    the energy put in (the stored energy plus the intruder's work)."""
     s = tiny_tip_sample
     z0 = s.intr[I_ZTIP]
-    try:
-        r = penetrate(s, 1e-3, "push", 10.0, 0.2 * (z0 - s.walls.pos[4]), record_every=100)
-    except InstabilityError as e:
-        assert "penetration.velocity" in str(e) and "10" in str(e)
-        return
+    f_before = dg.contact_table(s)["normal_force"].max()
+    e_before = dg.elastic_energy(s) + dg.kinetic_energy(s)
+    r = penetrate(s, 1e-3, "push", 10.0, 0.2 * (z0 - s.walls.pos[4]), record_every=100)
+    rec = r["records"]
     assert np.all(np.isfinite(r["pressure"]))
-    assert r["records"]["max_overlap"].max() < s.max_overlap
-    assert np.all(np.isfinite(r["records"]["kinetic_energy"]))
+    assert rec["max_overlap"].max() <= overlap_scale(s, rec, f_before)
+    # energy: the grains' kinetic energy never exceeds what they held before plus the work
+    # the intruder has done on them (trapezoidal sum of F dz; measured KE 7.7e-5 J)
+    f = np.abs(rec["tip_force"]) + np.abs(rec["shaft_force"])
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(rec["depth"]))])
+    assert np.all(rec["kinetic_energy"] <= e_before + work + f.max() * np.diff(
+        rec["depth"], prepend=0.0).max())
 
 
 def test_large_intruder_in_a_small_chamber():
@@ -69,10 +90,11 @@ def test_large_intruder_in_a_small_chamber():
     forces, overlaps and the kinetic energy stay bounded."""
     s = loose_sample(0.018, 15.0, seed=1)
     z0 = s.intr[I_ZTIP]
+    f_before = dg.contact_table(s)["normal_force"].max()
     r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
     rec = r["records"]
     assert np.all(np.isfinite(r["pressure"])) and r["pressure"][-10:].mean() > 0
-    assert rec["max_overlap"].max() < s.max_overlap
+    assert rec["max_overlap"].max() <= overlap_scale(s, rec, f_before)
     assert np.all(rec["wall_stress"] < 50e6)
     # kinetic energy stays well below the elastic energy stored in the sample
     assert rec["kinetic_energy"].max() < dg.elastic_energy(s)
