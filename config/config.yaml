@@ -87,10 +87,12 @@ chamber_study:
       # the refinement error: R_ref against the unrefined packing at one width (growth,
       # both walls), the unrefined packings' seeds for the spread
       refinement_test: {width: 5, rref: [1, 1.5, 2], seeds: [0, 1]}
-      # measured: in a 2 D_root rigid box the intruder's volume compresses the slab until
-      # an overlap passes max_overlap (78 MPa at 1.67 D_root of growth): no result
+      # measured: in rigid boxes 2 and 3 D_root wide the intruder's volume compresses the
+      # slab until an overlap passes max_overlap (growth: 78 MPa with the tip 1.77 D_root
+      # above the base, 62 MPa at 1.24 D_root): no result (the runs stop with the error)
       refused:
-        - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa after 1.67 D_root of growth: the rigid box cannot hold the intruder's volume"}
+        - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa (growth, tip 1.77 D_root above the base): the rigid box cannot hold the intruder's volume"}
+        - {walls: fixed, width: 3, why: "overlap > penetration.max_overlap (0.75) at 62 MPa (growth, tip 1.24 D_root above the base): the rigid box cannot hold the intruder's volume"}
 analysis:
   force_ratios: [0.03, 6.8]
 speed_vs_error:
