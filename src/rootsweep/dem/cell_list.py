@@ -69,6 +69,23 @@ def _cell_coord(v, lo, size, nc):
 
 
 @njit(cache=True)
+def counting_sort(key, nbuckets):
+    """Stable counting sort of the items 0..len(key)-1 by key in [0, nbuckets): (start,
+    order), the items of bucket b being order[start[b]:start[b + 1]] in ascending item."""
+    start = np.zeros(nbuckets + 1, dtype=np.int64)
+    for q in range(key.shape[0]):
+        start[key[q] + 1] += 1
+    for b in range(nbuckets):
+        start[b + 1] += start[b]
+    fill = start[:-1].copy()
+    order = np.empty(key.shape[0], dtype=np.int64)
+    for q in range(key.shape[0]):
+        order[fill[key[q]]] = q
+        fill[key[q]] += 1
+    return start, order
+
+
+@njit(cache=True)
 def cell_order(pos, lo, size, ncell):
     """Stable counting sort of the particles by cell.
 
@@ -84,17 +101,7 @@ def cell_order(pos, lo, size, ncell):
         cy = _cell_coord(pos[i, 1], lo[1], size[1], ny)
         cz = _cell_coord(pos[i, 2], lo[2], size[2], nz)
         cell[i] = (cz * ny + cy) * nx + cx
-    cell_start = np.zeros(ncells + 1, dtype=np.int64)
-    for i in range(n):
-        cell_start[cell[i] + 1] += 1
-    for c in range(ncells):
-        cell_start[c + 1] += cell_start[c]
-    fill = cell_start[:-1].copy()
-    order = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        c = cell[i]
-        order[fill[c]] = i
-        fill[c] += 1
+    cell_start, order = counting_sort(cell, ncells)
     return order, cell_start
 
 
@@ -184,19 +191,7 @@ def touching_in_list(pos, rad, row, pj):
 @njit(cache=True)
 def transpose_pairs(row, pj, n):
     """For each particle j, the pair indices k with pj[k] == j (ascending k)."""
-    npairs = pj.shape[0]
-    trow = np.zeros(n + 1, dtype=np.int64)
-    for k in range(npairs):
-        trow[pj[k] + 1] += 1
-    for j in range(n):
-        trow[j + 1] += trow[j]
-    fill = trow[:-1].copy()
-    tlist = np.empty(npairs, dtype=np.int64)
-    for k in range(npairs):
-        j = pj[k]
-        tlist[fill[j]] = k
-        fill[j] += 1
-    return trow, tlist
+    return counting_sort(pj, n)
 
 
 @njit(cache=True)

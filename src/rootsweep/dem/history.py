@@ -9,6 +9,8 @@ old indices are mapped through the permutation, the pair is re-oriented so that 
 import numpy as np
 from numba import njit, prange
 
+from .cell_list import counting_sort
+
 NHIST = 6  # shear force on j (3), rolling moment on j (3)
 
 
@@ -44,20 +46,14 @@ def _mapped_history(old_row, old_pj, old_hist, new_index, n):
             for c in range(NHIST):
                 a_h[q, c] = s * old_hist[k, c]
             q += 1
-    mrow = np.zeros(n + 1, dtype=np.int64)
-    for q in range(na):
-        mrow[a_i[q] + 1] += 1
-    for i in range(n):
-        mrow[i + 1] += mrow[i]
-    fill = mrow[:-1].copy()
+    mrow, by_row = counting_sort(a_i[:na], n)
     m_j = np.empty(na, dtype=np.int64)
     m_h = np.empty((na, NHIST))
-    for q in range(na):
-        p = fill[a_i[q]]
+    for p in range(na):
+        q = by_row[p]
         m_j[p] = a_j[q]
         for c in range(NHIST):
             m_h[p, c] = a_h[q, c]
-        fill[a_i[q]] += 1
     # sort each row by j (rows are short)
     for i in range(n):
         for a in range(mrow[i] + 1, mrow[i + 1]):

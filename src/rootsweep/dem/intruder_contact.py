@@ -36,9 +36,7 @@ def intruder_on_grain(px, py, pz, r_p, vx, vy, vz, wx, wy, wz, intr, hrow,
     slots overflowed (0/1)).  hrow: the grain's spring row, updated in place."""
     fx = fy = fz = tx = ty = tz = 0.0
     tfx = tfy = tfz = sfx = sfy = sfz = 0.0
-    ntip = 0.0
-    nshaft = 0.0
-    worst = 0.0
+    ntip = nshaft = worst = 0.0
     overflow = 0
     R = intr[I_R]
     chain = intr[I_REP] == REP_CHAIN

@@ -59,19 +59,7 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
     reactions into out; srow[i] = (sum f_a d_a (3), sum Kn d_a^4 / |d|^2 (3)) of row i."""
     n = pos.shape[0]
     for i in prange(n):
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        tx = 0.0
-        ty = 0.0
-        tz = 0.0
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        kx = 0.0
-        ky = 0.0
-        kz = 0.0
-        worst = 0.0
+        fx = fy = fz = tx = ty = tz = sx = sy = sz = kx = ky = kz = worst = 0.0
         xi = pos[i, 0]
         yi = pos[i, 1]
         zi = pos[i, 2]

@@ -174,13 +174,7 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
     n = pos.shape[0]
     v_wake2 = v_wake * v_wake
     for i in prange(n):
-        fx = 0.0
-        fy = 0.0
-        fz = 0.0
-        tx = 0.0
-        ty = 0.0
-        tz = 0.0
-        worst = 0.0
+        fx = fy = fz = tx = ty = tz = worst = 0.0
         xi = pos[i, 0]
         yi = pos[i, 1]
         zi = pos[i, 2]
