@@ -45,7 +45,7 @@ analysis:
 chamber_study:
   walls: [fixed, lateral_servo]
   modes: [growth, push]
-  refinement: {factor: 1.5, max_scale: 2.0, layers: 2}
+  refinement: {factor: 1.5, max_scale: 2.0, layers: 3}
   studies:
     - ratio: 3.0
       unit: root

@@ -110,3 +110,34 @@ def test_bad_refinement_input():
         shell_layout(sample(per_d50=15.0))
     with pytest.raises(ConfigError, match="factor"):
         sample(factor=1.0)
+
+
+def test_region_stress_and_the_refined_core_check(dense_frictional):
+    """region_mean_stress on a packing compacted to 100 kPa: its central grains carry the
+    pressure (within 15 %: Love-Weber over a region of a few hundred grains, its contacts
+    with the top and bottom walls left out). The same core
+    made to lose its contacts (radii shrunk by 2 %, the state of a core that coarse shells
+    shield) carries almost nothing, and check_refined_core refuses it, naming the stress."""
+    from rootsweep.dem import diagnostics as dg
+    from rootsweep.dem.system import ConfigError, System, Walls
+    from rootsweep.scenes.sample import check_refined_core, refined_core
+    d = dense_frictional
+    s = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), hist_pairs=d["hist"])
+    n = dg.porosity(s)
+    centre = 0.5 * (s.walls.pos[0::2] + s.walls.pos[1::2])
+    half = 0.5 * (s.walls.pos[1] - s.walls.pos[0])
+    rho = np.hypot(s.pos[:, 0] - centre[0], s.pos[:, 1] - centre[1])
+    core = rho < 0.5 * half
+    assert core.sum() > 250
+    assert dg.region_mean_stress(s, core, n) == pytest.approx(1e5, rel=0.15)
+    smp = {"D50": 1e-3, "pressure": 1e5, "intruder": None,
+           "refinement": {"per_root": 0.0, "per_d50": 0.5 * half / 1e-3, "core_stress_min": 0.75}}
+    mask, sigma = refined_core(s, smp)
+    assert sigma == pytest.approx(1e5, rel=0.15)
+    check_refined_core(s, smp)  # a loaded core passes
+    rad = s.rad.copy()
+    rad[mask] *= 0.98
+    shrunk = System(s.pos, rad, walls=Walls(pos=s.walls.pos.copy()))
+    assert dg.region_mean_stress(shrunk, mask, n) < 0.1 * 1e5
+    with pytest.raises(ConfigError, match="refined core .* kPa, below"):
+        check_refined_core(shrunk, smp)

@@ -127,6 +127,19 @@ def elastic_energy(system):
     return float(e)
 
 
+def region_mean_stress(system, mask, porosity):
+    """Mean stress [Pa] carried by the grains of a region (mask over the system's grains):
+    Love-Weber with the grain-centred split of every grain-grain contact (half of f . l to
+    each grain), over the region's volume (its solid volume / (1 - porosity))."""
+    s = system
+    c = contact_table(s)
+    fl = 0.5 * np.einsum("ij,ij->i", c["force"], c["branch"])
+    inside = np.asarray(mask, dtype=bool)
+    load = fl[inside[c["index_i"]]].sum() + fl[inside[c["index_j"]]].sum()
+    volume = np.sum(4.0 / 3.0 * np.pi * s.rad[inside] ** 3) / (1.0 - porosity)
+    return float(load / (3.0 * volume)) if volume > 0 else float("nan")
+
+
 def unbalanced_force_ratio(system):
     """Mean resultant force on the particles over the mean contact force (Yade's measure)."""
     s = system

@@ -229,8 +229,45 @@ class Compaction:
         while not self._chunk(s, "friction restored")[0]:
             pass
         self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps, dg.porosity(s)))
+        if smp.get("refinement"):
+            check_refined_core(s, smp)
         self.wall_seconds = time.perf_counter() - t0
         return s
+
+
+def refined_core(system, smp):
+    """(mask, mean stress [Pa]) of the refined core: grains between 1.5 D50 off the
+    intruder's surface (or the axis without one) and R_ref (refinement.refinement_radius)."""
+    from ..dem.intruder import I_AX, I_AY
+    from .refinement import refinement_radius
+    d50 = smp["D50"]
+    it = smp.get("intruder") or {}
+    d_root = it.get("ratio", 0.0) * d50
+    r_ref = refinement_radius(smp["refinement"], d_root, d50)
+    if it:
+        ax, ay = system.intr[I_AX], system.intr[I_AY]
+    else:
+        ax = 0.5 * (system.walls.pos[0] + system.walls.pos[1])
+        ay = 0.5 * (system.walls.pos[2] + system.walls.pos[3])
+    rho = np.hypot(system.pos[:, 0] - ax, system.pos[:, 1] - ay)
+    inner = 0.5 * d_root + 1.5 * d50 if it else 0.0
+    mask = (rho >= inner) & (rho <= r_ref)
+    return mask, dg.region_mean_stress(system, mask, dg.porosity(system))
+
+
+def check_refined_core(system, smp):
+    """Refuse a refined packing whose core does not carry the pressure (its coarse shells
+    arching over it): ConfigError naming the stress reached and what to change."""
+    mask, sigma = refined_core(system, smp)
+    p = smp["pressure"]
+    need = smp["refinement"].get("core_stress_min", 0.75)
+    if not (sigma >= need * p):
+        raise ConfigError(
+            f"sample.refinement: the refined core ({int(mask.sum())} grains within R_ref) "
+            f"carries a mean stress of {sigma / 1e3:.3g} kPa, below "
+            f"refinement.core_stress_min = {need} of the {p / 1e3:g} kPa pressure: the coarse "
+            f"shells bear the load and shield the core (arching). Use fewer or finer shells "
+            f"(refinement.factor, max_scale), a wider R_ref, or no refinement.")
 
 
 def compact(smp, progress=None):

@@ -71,6 +71,7 @@ properties:
           factor: {type: number, exclusiveMinimum: 1, maximum: 4, default: 1.5, description: "grain scale ratio between successive shells"}
           max_scale: {type: number, minimum: 1, maximum: 20, default: 4.0, description: "largest grain scale (of D50)"}
           layers: {type: number, minimum: 3, maximum: 100, default: 6, description: "thickness of each shell in its own grain diameters"}
+          core_stress_min: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.75, description: "the compacted packing is refused unless the refined core (from 1.5 D50 off the intruder to R_ref) holds at least this fraction of the pressure: coarse shells can arch and shield it (measured: 9 kPa of 100 in a 10 D_root box)"}
       triaxial:
         type: object
         additionalProperties: false
