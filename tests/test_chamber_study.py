@@ -148,3 +148,41 @@ def test_refused_cases_are_left_out_of_the_plan():
     assert not [r for r in rows if r["walls"] == "fixed" and r["width"] == 2]
     assert plan.refusal(study, "push", "fixed", 2.0) == "overlap"
     assert plan.refusal(study, "push", "lateral_servo", 2.0) is None
+
+
+def test_chamber_files_to_fig5_end_to_end(tmp_path):
+    """Synthetic run files under the study's names -> chamber_dataset (steady means, the
+    bracket verdict) -> the sweep's chamber_* variables -> Fig. 5 panel (a) and the study's
+    own figures, written from stored results only."""
+    from synthetic_results import write_run
+    from rootsweep import plan, plots, store
+    from rootsweep.analysis import summary
+    from rootsweep.analysis.chamber import chamber_dataset
+    from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, from_sweep
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5], seeds=[0],
+                 walls=["fixed", "lateral_servo"], modes=["growth"],
+                 refused=[dict(walls="fixed", width=2, why="overlap")])
+    area = math.pi * 6.8e-3 ** 2 / 4
+    force = {("lateral_servo", 2): 2.2e6 * area, ("lateral_servo", 5): 9.8e6 * area,
+             ("fixed", 5): 10.4e6 * area}
+    paths = []
+    for r in plan.study_runs(study, study["modes"], study["walls"]):
+        p = tmp_path / r["path"]
+        p.parent.mkdir(parents=True, exist_ok=True)
+        f = force[(r["walls"], r["width"])]
+        write_run(p, "growth", 6.8, f, sem_force=0.005 * f, D_chamber=r["width"] * 6.8e-3)
+        paths.append(p)
+    assert len(paths) == 3
+    ds = chamber_dataset(paths, study)
+    assert ds["steady"].values.all()
+    # at 5 D_root: 10.4 against 9.8 MPa, 5.9 % apart (+ 1.96 x 0.7 %): the bracket closes
+    assert ds.attrs["converged_width_growth"] == 5.0
+    store.write(ds, tmp_path / "chamber.h5")
+    sweep = summary.analyse([paths[0]], None, None, tmp_path / "sweep.h5",
+                            chamber_study=[tmp_path / "chamber.h5"])
+    back = from_sweep(sweep)
+    assert back.sizes["run"] == 3 and back.attrs["converged_width_growth"] == 5.0
+    for png, pdf in (plots.fig5_sensitivity(tmp_path / "sweep.h5", tmp_path / "f5.png"),
+                     fig_chamber(ds, tmp_path / "fc.png"),
+                     fig_chamber_curves(ds, tmp_path / "fcc.png")):
+        assert png.stat().st_size > 5000 and pdf.stat().st_size > 1000
