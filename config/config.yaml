@@ -80,13 +80,16 @@ chamber_study:
     - ratio: 6.8
       unit: root          # widths, tip_depth and rref in D_root
       tip_depth: 1.5
-      widths: [2, 3, 5, 10, 20]
+      # measured so far (docs/reproduction/chamber/); 10 and 20 D_root next: their refined
+      # slabs did not load the core (8.9 kPa of 100 at 10 D_root, now refused by
+      # sample.refinement.core_stress_min), unrefined they hold 168,000 / 660,000 grains
+      widths: [2, 3, 5]
       seeds: [0]
-      refine_from: 10
+      refine_from: null
       rref: 1.5
       # the refinement error: R_ref against the unrefined packing at one width (growth,
       # both walls), the unrefined packings' seeds for the spread
-      refinement_test: {width: 5, rref: [1, 1.5, 2], seeds: [0, 1]}
+      refinement_test: {width: 5, rref: [1, 1.5], seeds: [0, 1]}
       # measured: in rigid boxes 2 and 3 D_root wide the intruder's volume compresses the
       # slab until an overlap passes max_overlap (growth: 78 MPa with the tip 1.77 D_root
       # above the base, 62 MPa at 1.24 D_root): no result (the runs stop with the error)
