@@ -139,7 +139,9 @@ def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
 
 
 def refinement_test(rows, study):
-    """Per boundary type: the unrefined seeds' mean and spread, each R_ref's error."""
+    """Per boundary type: the unrefined seeds' mean and spread, each R_ref's error. The
+    pressure compared is the steady mean where every run of the boundary type is steady,
+    else the mean over the study's common depth window (``measure``)."""
     t = study.get("refinement_test")
     if not t:
         return []
@@ -148,7 +150,14 @@ def refinement_test(rows, study):
         base = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
                 and r["width"] == t["width"] and math.isnan(r["rref"])
                 and r["seed"] in t["seeds"]]
-        vals = np.array([r["window_mean_pressure"] for r in base], float)
+        refs = {float(rr): [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+                            and r["width"] == t["width"] and r["rref"] == rr
+                            and r["seed"] == 0] for rr in t["rref"]}
+        group = base + [h[0] for h in refs.values() if h]
+        steady = bool(group) and all(r["steady"] for r in group)
+        key = "steady_mean_pressure" if steady else "window_mean_pressure"
+        measure = "steady mean" if steady else "equal-depth window"
+        vals = np.array([r[key] for r in base], float)
         mean = float(vals.mean()) if len(vals) else math.nan
         spread = float(vals.std(ddof=1) / mean) if len(vals) > 1 else math.nan
         grains = float(np.mean([r["grains"] for r in base])) if base else math.nan
@@ -156,18 +165,16 @@ def refinement_test(rows, study):
             if base else math.nan
         out.append(dict(walls=b, rref=math.nan, grains=grains, seconds=cost,
                         pressure=mean, error=0.0, spread=spread, inside=True,
-                        seeds=len(base)))
-        for rr in t["rref"]:
-            hit = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
-                   and r["width"] == t["width"] and r["rref"] == rr and r["seed"] == 0]
+                        seeds=len(base), measure=measure))
+        for rr, hit in refs.items():
             if not hit:
                 continue
             r = hit[0]
-            err = (r["window_mean_pressure"] - mean) / mean
-            out.append(dict(walls=b, rref=float(rr), grains=float(r["grains"]),
+            err = (r[key] - mean) / mean
+            out.append(dict(walls=b, rref=rr, grains=float(r["grains"]),
                             seconds=r["wall_seconds"] + r["compaction_seconds"],
-                            pressure=r["window_mean_pressure"], error=err, spread=spread,
-                            inside=bool(abs(err) <= spread), seeds=1))
+                            pressure=r[key], error=err, spread=spread,
+                            inside=bool(abs(err) <= spread), seeds=1, measure=measure))
     return out
 
 
@@ -214,7 +221,7 @@ def refinement_markdown(ds):
     if "ref_walls" not in ds:
         return ""
     lines = ["| walls | R_ref [D_root] | grains | wall time (compaction + run) [s] | "
-             "pressure, equal depths [MPa] | error vs unrefined | seed spread |",
+             "pressure [MPa] (measure) | error vs unrefined | seed spread |",
              "|---|---|---|---|---|---|---|"]
     for i in range(ds.sizes["ref"]):
         rr = float(ds.ref_rref[i])
@@ -222,7 +229,7 @@ def refinement_markdown(ds):
             f"| {ds.ref_walls.values[i]} | {'unrefined' if math.isnan(rr) else f'{rr:g}'}"
             f"{'' if not math.isnan(rr) else f' ({int(ds.ref_seeds[i])} seeds)'} | "
             f"{float(ds.ref_grains[i]):,.0f} | {float(ds.ref_seconds[i]):.0f} | "
-            f"{float(ds.ref_pressure[i]) / 1e6:.2f} | "
+            f"{float(ds.ref_pressure[i]) / 1e6:.2f} ({ds.ref_measure.values[i]}) | "
             f"{'-' if math.isnan(rr) else f'{100 * float(ds.ref_error[i]):+.1f} %'} | "
             f"{100 * float(ds.ref_spread[i]):.1f} % |")
     return "\n".join(lines)
