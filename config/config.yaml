@@ -98,6 +98,8 @@ chamber_study:
         - {walls: fixed, width: 3, why: "overlap > penetration.max_overlap (0.75) at 62 MPa (growth, tip 1.24 D_root above the base): the rigid box cannot hold the intruder's volume"}
 analysis:
   force_ratios: [0.03, 6.8]
+  # Fig. 5a and the report draw on the stored chamber study (`snakemake -j2 chamber_study`)
+  chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5"]
 speed_vs_error:
   # its own target (`snakemake -j2 speed_vs_error`, about 40 minutes): the main job's
   # 60 minutes go to steady runs

@@ -32,6 +32,21 @@ def _series(ds, mode, walls):
     return keep
 
 
+def _plain_ticks(ax, widths):
+    """Log axes labelled with plain numbers: the widths on x, 1-2-5 steps on y."""
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    ax.set_xticks(widths)
+    ax.xaxis.set_major_formatter(ScalarFormatter())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    if ax.get_yscale() == "log":
+        lo, hi = ax.get_ylim()
+        ticks = [v * 10.0 ** k for k in range(-2, 4) for v in (1, 2, 5)]
+        ax.set_yticks([t for t in ticks if lo <= t <= hi])
+        ax.set_ylim(lo, hi)
+        ax.yaxis.set_major_formatter(ScalarFormatter())
+        ax.yaxis.set_minor_formatter(NullFormatter())
+
+
 def from_sweep(sweep):
     """The chamber-study table stored in a sweep file (chamber_* on dim chamber_run, attrs
     chamber_*) as the analysis file's Dataset, or None."""
@@ -81,6 +96,7 @@ def draw_series(ax, ds, mode, unit_label=True):
                 va="top", fontsize=8)
     ax.set_xscale("log")
     ax.set_yscale("log")
+    _plain_ticks(ax, sorted(set(ds["width"].values.astype(float).tolist())))
     ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
     ax.set_ylabel("tip pressure [MPa]")
 
@@ -113,6 +129,7 @@ def fig_chamber(ds, out):
     ax.text(0.02, 0.3, " flag: 0.3 R", transform=ax.get_yaxis_transform(), va="bottom",
             fontsize=8)
     ax.set_xscale("log")
+    _plain_ticks(ax, sorted(set(ds["width"].values.astype(float).tolist())))
     ax.set_xlabel(f"$D_{{chamber}}/{unit}$")
     ax.set_ylabel("largest overlap / smaller radius")
     ax.set_title("(c) largest overlap of the run", fontsize=10)
