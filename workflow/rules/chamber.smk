@@ -4,32 +4,8 @@
 # tip chamber_study.tip_depth below the top, the travel and its margin below: only the
 # lateral boundary changes); the wide packings refined (R_ref = rref, chosen from the
 # refinement test at one width where the unrefined packing is affordable). File names are
-# key~value pairs, values written exactly (rootsweep.workflow.exact / name_values).
-from rootsweep import plan
-from rootsweep.workflow import exact
-
-CS = config.get("chamber_study") or {}
-CS_WALLS = "fixed|lateral_servo|servo"
-
-
-def cs_study(ratio):
-    for st in CS.get("studies", []):
-        if exact(st["ratio"]) == ratio:
-            return st
-    raise ValueError(f"chamber_study: no study at ratio {ratio}")
-
-
-def cs_runs(study):
-    """Every run of one study (rootsweep.plan.study_runs: the width series and the
-    refinement test; the study's refused cases left out)."""
-    return [r["path"] for r in plan.study_runs(study, CS["modes"], CS["walls"])]
-
-
-def cs_sample(w):
-    """The sample section of a study packing (rootsweep.plan.study_sample)."""
-    return plan.study_sample(config["sample"], config["penetration"].get("max_travel"),
-                             CS["refinement"], w.ratio, w.unit, w.top, w.width,
-                             None if w.rref == "none" else w.rref, w.seed)
+# key~value pairs, values written exactly (rootsweep.workflow.exact / name_values). The
+# helpers (cs_study, cs_runs, cs_sample) are in common.smk.
 
 
 rule compact_chamber:

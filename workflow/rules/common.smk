@@ -285,3 +285,31 @@ def all_benchmarks(wildcards):
     names += [f"results/benchmarks/compact_plain_c{cd}.tsv", f"results/benchmarks/triaxial_c{cd}.tsv",
               "results/benchmarks/numba_warm.tsv"]
     return names
+
+
+# ---- the chamber study (chamber.smk)
+from rootsweep import plan
+from rootsweep.workflow import exact
+
+CS = config.get("chamber_study") or {}
+CS_WALLS = "fixed|lateral_servo|servo"
+
+
+def cs_study(ratio):
+    for st in CS.get("studies", []):
+        if exact(st["ratio"]) == ratio:
+            return st
+    raise ValueError(f"chamber_study: no study at ratio {ratio}")
+
+
+def cs_runs(study):
+    """Every run of one study (rootsweep.plan.study_runs: the width series and the
+    refinement test; the study's refused cases left out)."""
+    return [r["path"] for r in plan.study_runs(study, CS["modes"], CS["walls"])]
+
+
+def cs_sample(w):
+    """The sample section of a study packing (rootsweep.plan.study_sample)."""
+    return plan.study_sample(config["sample"], config["penetration"].get("max_travel"),
+                             CS["refinement"], w.ratio, w.unit, w.top, w.width,
+                             None if w.rref == "none" else w.rref, w.seed)
