@@ -21,7 +21,10 @@ penetration:
   max_travel: {per_root: 1.2, per_d50: 6, bottom_margin_root: 0.5, bottom_margin_d50: 2}
   stop: {check_every: 5, min_travel_root: 0.5, min_travel_d50: 3, min_records: 10}
 sweep:
-  ratios: [0.05, 0.1, 0.3, 2.0, 3.0, 4.0]
+  # 2.5, not 4: a 7 D50 rigid box is 1.75 D_root wide at 4, too narrow for the intruder's
+  # volume (measured: an overlap passes max_overlap at 55 MPa, as the chamber study's 2-3
+  # D_root rigid boxes do)
+  ratios: [0.05, 0.1, 0.3, 2.0, 2.5, 3.0]
   push_ratios: [0.1, 3.0]
   seeds: [0, 1]
 steady:
