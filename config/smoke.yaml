@@ -10,7 +10,9 @@ sample:
   compaction: {chunk: 500}
 chamber:
   per_root: 1.6
-  per_d50: 7
+  # 9 D50 (3 D_root at ratio 3): rigid boxes narrower than about 3 D_root cannot hold the
+  # intruder's volume (measured in the chamber study, and here at 1.75 and 2.33 D_root)
+  per_d50: 9
 penetration:
   walls: fixed
   velocity: 1.0
@@ -21,7 +23,7 @@ penetration:
   max_travel: {per_root: 1.2, per_d50: 6, bottom_margin_root: 0.5, bottom_margin_d50: 2}
   stop: {check_every: 5, min_travel_root: 0.5, min_travel_d50: 3, min_records: 10}
 sweep:
-  # 2.5, not 4: a 7 D50 rigid box is 1.75 D_root wide at 4, too narrow for the intruder's
+  # 2.5, not 4: a rigid box 9 D50 wide is 2.25 D_root at 4, too narrow for the intruder's
   # volume (measured: an overlap passes max_overlap at 55 MPa, as the chamber study's 2-3
   # D_root rigid boxes do)
   ratios: [0.05, 0.1, 0.3, 2.0, 2.5, 3.0]
@@ -32,7 +34,7 @@ steady:
   min_travel_d50: 10
 sensitivity:
   ratio: 3.0
-  chamber_per_root: [2.34, 3.0]   # D_chamber = 7.02 and 9 D50 at ratio 3
+  chamber_per_root: [3.0, 3.67]   # D_chamber = 9 and 11 D50 at ratio 3
   velocities: [0.5, 1.0, 4.0]
 triaxial:
   chamber_per_d50: 7
@@ -53,11 +55,11 @@ chamber_study:
     - ratio: 3.0
       unit: root
       tip_depth: 1.0
-      widths: [2, 3]
+      widths: [3, 4]
       seeds: [0]
-      refine_from: 3
+      refine_from: 4
       rref: 1.0
-      refinement_test: {width: 3, rref: [1.0], seeds: [0]}
+      refinement_test: {width: 4, rref: [1.0], seeds: [0]}
 bench:
   particles: [2000]
   steps: 100
