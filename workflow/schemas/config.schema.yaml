@@ -93,6 +93,7 @@ properties:
           factor: {type: number, exclusiveMinimum: 1, maximum: 4}
           max_scale: {type: number, minimum: 1, maximum: 8}
           layers: {type: integer, minimum: 1, maximum: 20}
+          core_stress_min: {type: number, exclusiveMinimum: 0, maximum: 1}
         required: [factor, max_scale, layers]
       studies:
         type: array
