@@ -40,6 +40,7 @@ def _row(walls, width, p, sem=0.05e6, steady=True, rref=None, seed=0, window=Non
     if rref is None:
         rref = 1.5 if width >= 10 else math.nan
     return dict(mode=mode, walls=walls, width=float(width), rref=float(rref), seed=seed,
+                comp="walls",
                 steady=steady, steady_mean_pressure=p if steady else math.nan,
                 steady_sem_pressure=sem if steady else math.nan,
                 window_mean_pressure=p if window is None else window, grains=1000,
@@ -118,6 +119,36 @@ def test_plan_names_every_run_once_and_reads_back():
         assert float(kv["wroot"]) == r["width"] and kv["walls"] == r["walls"]
         assert (kv["rref"] == "none") == (r["rref"] is None)
     assert {r["rref"] for r in rows if r["width"] == 20} == {1.5}
+
+
+def test_growth_compacted_packings_are_named_and_planned():
+    """A refined series compacted by radius growth carries _comp~growth after its rref (read
+    back by parse_rref and name_values); the unrefined widths and the refinement test's
+    walls-compacted R_ref keep the old names; growth_rref adds one run per wall; the sample
+    section asks for the growth method."""
+    from rootsweep import plan
+    assert plan.rref_token(None) == "none" and plan.rref_token(1.0) == "1"
+    assert plan.rref_token(1.0, "growth") == "1_comp~growth"
+    assert plan.parse_rref("1_comp~growth") == (1.0, "growth")
+    assert plan.parse_rref("none") == (None, "walls")
+    with pytest.raises(ValueError, match="allowed"):
+        plan.parse_rref("1_comp~shake")
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[5, 10], seeds=[0],
+                 refine_from=10, rref=1, refined_compaction="growth",
+                 refinement_test=dict(width=5, rref=[1], growth_rref=[1], seeds=[0]))
+    rows = plan.study_runs(study, ["growth"], ["fixed", "lateral_servo"])
+    by = {(r["width"], r["rref"], r["comp"], r["walls"]): r for r in rows}
+    assert len(rows) == 2 * 4  # per wall: 5 unrefined, 10 growth, 5 R_ref 1 walls and growth
+    p = by[(10.0, 1.0, "growth", "fixed")]["path"]
+    assert "_rref~1_comp~growth_seed~0.h5" in p
+    kv = name_values(p)
+    assert kv["rref"] == "1" and kv["comp"] == "growth" and kv["wroot"] == "10"
+    assert "_comp~" not in by[(5.0, 1.0, "walls", "fixed")]["path"]
+    assert "_comp~" not in by[(5.0, None, "walls", "fixed")]["path"]
+    smp = plan.study_sample({"D50": 0.001, "compaction": {"chunk": 500}}, {"per_root": 2.0},
+                            {"factor": 1.5, "max_scale": 3.0, "layers": 4},
+                            6.8, "root", 1.5, 10, 1.0, 0, "growth")
+    assert smp["compaction"] == {"chunk": 500, "method": "growth"}
 
 
 def test_plan_sample_is_a_slab_of_one_height():

@@ -7,37 +7,64 @@ Names: ``results/chamber/packings/ratio~6.8_top~1.5_wroot~5_rref~none_seed~0.h5`
 exactly (``workflow.exact``: the shortest text that reads back as the same float) and read
 back with ``workflow.name_values``. ``wroot`` / ``wd50``: the width in D_root or in D50 (the
 study's ``unit``); ``top`` (the tip's depth below the top) and ``rref`` (the refinement
-radius; ``none``: unrefined) are in the same unit.
+radius; ``none``: unrefined) are in the same unit. A packing compacted by radius growth
+(``sample.compaction.method = growth``) carries ``_comp~growth`` after its rref
+(``rref~1_comp~growth``); the wall protocol (the default) adds nothing.
 """
 
 from .scenes.sample import tall_chamber
 from .workflow import exact
 
 UNITS = ("root", "d50")
+COMPACTIONS = ("walls", "growth")
 
 
-def tag(study, width, rref, seed):
+def rref_token(rref, comp="walls"):
+    """The value of a name's rref key: ``none``, the exact R_ref, then ``_comp~growth`` for a
+    packing compacted by radius growth."""
+    if comp not in COMPACTIONS:
+        raise ValueError(f"chamber_study: compaction = {comp!r}, allowed {COMPACTIONS}")
+    return ("none" if rref is None else exact(rref)) + ("" if comp == "walls" else f"_comp~{comp}")
+
+
+def parse_rref(token):
+    """(rref or None, compaction) from a name's rref token (rref_token's inverse)."""
+    value, _, comp = token.partition("_comp~")
+    comp = comp or "walls"
+    if comp not in COMPACTIONS:
+        raise ValueError(f"rref token {token!r}: compaction {comp!r}, allowed {COMPACTIONS}")
+    return (None if value == "none" else float(value)), comp
+
+
+def tag(study, width, rref, seed, comp="walls"):
     """The key~value pairs naming one packing of a study."""
     unit = study.get("unit", "root")
     if unit not in UNITS:
         raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
     return (f"ratio~{exact(study['ratio'])}_top~{exact(study['tip_depth'])}"
-            f"_w{unit}~{exact(width)}_rref~{'none' if rref is None else exact(rref)}"
-            f"_seed~{int(seed)}")
+            f"_w{unit}~{exact(width)}_rref~{rref_token(rref, comp)}_seed~{int(seed)}")
 
 
-def packing_path(study, width, rref, seed):
-    return f"results/chamber/packings/{tag(study, width, rref, seed)}.h5"
+def packing_path(study, width, rref, seed, comp="walls"):
+    return f"results/chamber/packings/{tag(study, width, rref, seed, comp)}.h5"
 
 
-def run_path(study, mode, walls, width, rref, seed):
-    return f"results/chamber/runs/mode~{mode}_walls~{walls}_{tag(study, width, rref, seed)}.h5"
+def run_path(study, mode, walls, width, rref, seed, comp="walls"):
+    return (f"results/chamber/runs/mode~{mode}_walls~{walls}_"
+            f"{tag(study, width, rref, seed, comp)}.h5")
 
 
 def series_rref(study, width):
     """R_ref of the width series at `width`: the study's rref from refine_from on, else None."""
     rf = study.get("refine_from")
     return study["rref"] if rf is not None and width >= rf else None
+
+
+def series_comp(study, width):
+    """The compaction of the width series at `width`: the study's refined_compaction for the
+    refined packings (default walls), walls for the unrefined ones."""
+    return study.get("refined_compaction", "walls") if series_rref(study, width) is not None \
+        else "walls"
 
 
 def refusal(study, mode, walls, width):
@@ -55,24 +82,25 @@ def study_runs(study, modes, walls):
     """Every run of one study, as dicts (mode, walls, width, rref, seed, role, path): the
     width series (role "series": every mode and boundary, each seed) and the refinement test
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
-    width). A run in both keeps its first role; refused runs (``refusal``) are left out."""
+    width; its ``growth_rref`` entries compacted by radius growth). A run in both keeps its
+    first role; refused runs (``refusal``) are left out."""
     rows, seen = [], set()
 
-    def add(role, mode, wall, width, rref, seed):
-        path = run_path(study, mode, wall, width, rref, seed)
+    def add(role, mode, wall, width, rref, seed, comp="walls"):
+        path = run_path(study, mode, wall, width, rref, seed, comp)
         if refusal(study, mode, wall, width) is not None:
             return
         if path not in seen:
             seen.add(path)
             rows.append(dict(mode=mode, walls=wall, width=float(width),
                              rref=None if rref is None else float(rref), seed=int(seed),
-                             role=role, path=path))
+                             comp=comp, role=role, path=path))
 
     for w in study["widths"]:
         for seed in study.get("seeds", [0]):
             for m in modes:
                 for b in walls:
-                    add("series", m, b, w, series_rref(study, w), seed)
+                    add("series", m, b, w, series_rref(study, w), seed, series_comp(study, w))
     t = study.get("refinement_test")
     if t:
         for b in walls:
@@ -80,13 +108,17 @@ def study_runs(study, modes, walls):
                 add("refinement", "growth", b, t["width"], None, k)
             for r in t["rref"]:
                 add("refinement", "growth", b, t["width"], r, 0)
+            for r in t.get("growth_rref", []) or []:
+                add("refinement", "growth", b, t["width"], r, 0, "growth")
     return rows
 
 
-def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, seed):
+def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, seed,
+                 comp="walls"):
     """The sample section of one packing: D_chamber = width, the slab's height (the tip
     `top` below the top, the travel and its margin below: scenes/sample.tall_chamber),
-    the packing seed, and the refinement (R_ref = rref in the unit) when rref is not None.
+    the packing seed, the refinement (R_ref = rref in the unit) when rref is not None and
+    the compaction method (`comp`: walls or growth, sample.compaction.method).
     Every length argument is in the unit (D_root or D50); sample["D50"] in m."""
     if unit not in UNITS:
         raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
@@ -97,6 +129,10 @@ def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, 
     height, tip = tall_chamber(w, ratio * d50, d50, max_travel, tip_depth=float(top) * scale)
     smp = dict(sample, D_chamber=w, H_chamber=height, seed=int(seed),
                intruder={"ratio": ratio, "tip_height": tip})
+    if comp not in COMPACTIONS:
+        raise ValueError(f"chamber_study: compaction = {comp!r}, allowed {COMPACTIONS}")
+    if comp != "walls":
+        smp["compaction"] = dict(sample.get("compaction") or {}, method=comp)
     if rref is not None:
         # R_ref = max(per_root D_root, per_d50 D50, D_root / 2 + 2 D50): the study's rref
         # sets the term of its unit, the other one is off

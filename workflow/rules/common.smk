@@ -310,6 +310,7 @@ def cs_runs(study):
 
 def cs_sample(w):
     """The sample section of a study packing (rootsweep.plan.study_sample)."""
+    rref, comp = plan.parse_rref(w.rref)
     return plan.study_sample(config["sample"], config["penetration"].get("max_travel"),
-                             CS["refinement"], w.ratio, w.unit, w.top, w.width,
-                             None if w.rref == "none" else w.rref, w.seed)
+                             CS["refinement"], w.ratio, w.unit, w.top, w.width, rref, w.seed,
+                             comp)

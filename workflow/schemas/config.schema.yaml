@@ -108,6 +108,7 @@ properties:
             seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
             refine_from: {type: [number, "null"], description: "widths from this on are refined with rref (null: none)"}
             rref: {type: number, exclusiveMinimum: 0, maximum: 100, description: "refinement radius R_ref, in the unit"}
+            refined_compaction: {type: string, enum: [walls, growth], description: "compaction of the refined packings of the width series (sample.compaction.method; the unrefined ones: walls)"}
             refused:
               type: array
               description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"
@@ -126,6 +127,7 @@ properties:
               properties:
                 width: {type: number, exclusiveMinimum: 1}
                 rref: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+                growth_rref: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "R_ref values also compacted by radius growth (the two protocols compared at one width)"}
                 seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
               required: [width, rref, seeds]
           required: [ratio, unit, tip_depth, widths]

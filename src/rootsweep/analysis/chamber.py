@@ -15,9 +15,10 @@ refine_from on):
 The converged width is the smallest width where either holds (for successive sizes: the
 narrower of the two), NaN where none does.
 
-The refinement test (one width, growth): the equal-depth mean of each R_ref against the mean
-of the unrefined packings (seeds), with the seeds' sample standard deviation as the spread;
-an R_ref is inside the spread when |error| <= spread.
+The refinement test (one width, growth): the equal-depth mean of each R_ref (compacted by
+the wall servo, and by radius growth for ``growth_rref``) against the mean of the unrefined
+packings (seeds, wall servo), with the seeds' sample standard deviation as the spread; an
+R_ref is inside the spread when |error| <= spread.
 """
 
 import json
@@ -27,6 +28,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
+from ..plan import series_comp, series_rref
 from ..workflow import name_values
 from .runs import run_result, window_mean
 from .steady_state import SteadyRule
@@ -57,7 +59,7 @@ def run_row(path, rule):
     return dict(
         path=str(path), mode=r["mode"], walls=kv.get("walls", r.get("walls", "")),
         unit=unit, width=width, rref=math.nan if kv["rref"] == "none" else float(kv["rref"]),
-        seed=int(kv["seed"]), grains=int(r["particles"]), D_root=d_root, D50=d50,
+        comp=kv.get("comp", "walls"), seed=int(kv["seed"]), grains=int(r["particles"]), D_root=d_root, D50=d50,
         D_chamber_per_root=float(r["D_chamber"]) / d_root,
         D_chamber_per_d50=float(r["D_chamber"]) / d50,
         steady=bool(r["steady"]), steady_reason=str(r["steady_reason"]),
@@ -86,17 +88,13 @@ def _within(d, sd, tol):
 def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
     """Per mode: the bracket and successive-size verdicts, and the converged width."""
     widths = sorted(study["widths"])
-    refine_from = study.get("refine_from")
-
-    def series_rref(w):
-        return study.get("rref") if refine_from is not None and w >= refine_from else None
 
     def pick(mode, walls, w):
-        rref = series_rref(w)
+        rref, comp = series_rref(study, w), series_comp(study, w)
         for r in rows:
             same_ref = (math.isnan(r["rref"]) and rref is None) or r["rref"] == rref
             if (r["mode"], r["walls"], r["width"], r["seed"]) == (mode, walls, w, 0) \
-                    and same_ref:
+                    and same_ref and r["comp"] == comp:
                 return r
         return None
 
@@ -149,10 +147,13 @@ def refinement_test(rows, study):
     for b in study["walls"]:
         base = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
                 and r["width"] == t["width"] and math.isnan(r["rref"])
-                and r["seed"] in t["seeds"]]
-        refs = {float(rr): [r for r in rows if r["mode"] == "growth" and r["walls"] == b
-                            and r["width"] == t["width"] and r["rref"] == rr
-                            and r["seed"] == 0] for rr in t["rref"]}
+                and r["seed"] in t["seeds"] and r["comp"] == "walls"]
+        wanted = [(float(rr), "walls") for rr in t["rref"]] + \
+            [(float(rr), "growth") for rr in t.get("growth_rref", []) or []]
+        refs = {(rr, comp): [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+                             and r["width"] == t["width"] and r["rref"] == rr
+                             and r["comp"] == comp and r["seed"] == 0]
+                for rr, comp in wanted}
         group = base + [h[0] for h in refs.values() if h]
         steady = bool(group) and all(r["steady"] for r in group)
         key = "steady_mean_pressure" if steady else "window_mean_pressure"
@@ -163,15 +164,15 @@ def refinement_test(rows, study):
         grains = float(np.mean([r["grains"] for r in base])) if base else math.nan
         cost = float(np.mean([r["wall_seconds"] + r["compaction_seconds"] for r in base])) \
             if base else math.nan
-        out.append(dict(walls=b, rref=math.nan, grains=grains, seconds=cost,
+        out.append(dict(walls=b, rref=math.nan, comp="walls", grains=grains, seconds=cost,
                         pressure=mean, error=0.0, spread=spread, inside=True,
                         seeds=len(base), measure=measure))
-        for rr, hit in refs.items():
+        for (rr, comp), hit in refs.items():
             if not hit:
                 continue
             r = hit[0]
             err = (r[key] - mean) / mean
-            out.append(dict(walls=b, rref=rr, grains=float(r["grains"]),
+            out.append(dict(walls=b, rref=rr, comp=comp, grains=float(r["grains"]),
                             seconds=r["wall_seconds"] + r["compaction_seconds"],
                             pressure=r[key], error=err, spread=spread,
                             inside=bool(abs(err) <= spread), seeds=1, measure=measure))
@@ -184,7 +185,8 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
     rule = SteadyRule() if rule is None else rule
     rows = sorted((run_row(p, rule) for p in paths),
                   key=lambda r: (r["mode"], r["walls"], r["width"],
-                                 -1 if math.isnan(r["rref"]) else r["rref"], r["seed"]))
+                                 -1 if math.isnan(r["rref"]) else r["rref"], r["comp"],
+                                 r["seed"]))
     if not rows:
         raise ValueError("chamber study: no run files")
     conv = convergence(rows, study, bracket_tol, successive_tol)
@@ -210,6 +212,7 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
                     refine_from=float(study["refine_from"])
                     if study.get("refine_from") is not None else math.nan,
                     rref=float(study.get("rref", math.nan)),
+                    refined_compaction=str(study.get("refined_compaction", "walls")),
                     refused=json.dumps(study.get("refused", []) or []))
     for m, v in conv.items():
         ds.attrs[f"converged_width_{m}"] = float(v["converged_width"])
@@ -220,14 +223,16 @@ def refinement_markdown(ds):
     """The refinement test as a markdown table (benchmarks/README.md)."""
     if "ref_walls" not in ds:
         return ""
-    lines = ["| walls | R_ref [D_root] | grains | wall time (compaction + run) [s] | "
-             "pressure [MPa] (measure) | error vs unrefined | seed spread |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| walls | R_ref [D_root] | compaction | grains | wall time (compaction + run) "
+             "[s] | pressure [MPa] (measure) | error vs unrefined | seed spread |",
+             "|---|---|---|---|---|---|---|---|"]
+    comps = ds["ref_comp"].values if "ref_comp" in ds else ["walls"] * ds.sizes["ref"]
     for i in range(ds.sizes["ref"]):
         rr = float(ds.ref_rref[i])
         lines.append(
             f"| {ds.ref_walls.values[i]} | {'unrefined' if math.isnan(rr) else f'{rr:g}'}"
             f"{'' if not math.isnan(rr) else f' ({int(ds.ref_seeds[i])} seeds)'} | "
+            f"{comps[i]} | "
             f"{float(ds.ref_grains[i]):,.0f} | {float(ds.ref_seconds[i]):.0f} | "
             f"{float(ds.ref_pressure[i]) / 1e6:.2f} ({ds.ref_measure.values[i]}) | "
             f"{'-' if math.isnan(rr) else f'{100 * float(ds.ref_error[i]):+.1f} %'} | "

@@ -317,7 +317,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
         for key, val in cds.attrs.items():
             if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
-                                                                "refine_from", "rref"):
+                                                                "refine_from", "rref",
+                                                                "refined_compaction"):
                 attrs[f"chamber_{key}"] = val
         attrs["chamber_source"] = str(path)
 

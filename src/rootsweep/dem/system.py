@@ -387,6 +387,27 @@ class System(ParticleViews):
         self.rebuilds += 1
         self.update_wall_reach()
 
+    def set_radii(self, rad_by_id):
+        """Give the grains new radii, indexed by grain id (a compaction by radius growth):
+        the masses and inertias follow at the system's density, the Verlet skin and the
+        servo walls' largest step scale with the mean radius, and the neighbour list is
+        rebuilt for the new sizes. dt is kept (safe while the radii grow: the critical step
+        grows as r); call set_time_step to take the larger step."""
+        rad_by_id = np.asarray(rad_by_id, dtype=float)
+        if rad_by_id.shape != self.rad.shape or np.any(rad_by_id <= 0) or \
+                not np.all(np.isfinite(rad_by_id)):
+            raise ConfigError(f"set_radii: {self.n} finite radii > 0 are needed")
+        self.rebuild()  # the old list checked at the old sizes (this sorts the grains)
+        rad = np.ascontiguousarray(rad_by_id[self.ids])
+        ratio = float(rad.mean() / self.rad.mean())
+        self.rad = rad
+        mass = 4.0 / 3.0 * math.pi * self.density * rad ** 3
+        self.inv_m = 1.0 / mass
+        self.inv_i = 1.0 / (0.4 * mass * rad ** 2)
+        self.skin *= ratio
+        self.servo_max_step *= ratio
+        self.rebuild(check=False)  # no step was taken with the old list at the new sizes
+
     def update_wall_reach(self):
         """wall_on[w] = 0 for an absent wall, and for a fixed wall that no grain can reach
         before the next rebuild (every gap at the build >= skin / 2: grains move less than

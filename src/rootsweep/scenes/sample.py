@@ -23,6 +23,7 @@ import numpy as np
 
 from ..dem import diagnostics as dg
 from ..dem.intruder import intruder_gap, make_intruder
+from ..dem.cell_list import touching_in_list
 from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Walls
 from .cloud import lattice_box_cloud, psd_radii
 from .compaction import is_equilibrated
@@ -146,6 +147,39 @@ def loose_cloud(smp):
     return pos, rad, sides, intr
 
 
+def growth_cloud(smp):
+    """The loose cloud of ``loose_cloud`` shrunk into the chamber for a compaction by radius
+    growth: positions scaled along each axis onto a box of the chamber's shape whose volume
+    holds the grains at full size at porosity + compaction.growth_slack (a little looser
+    than the target, so that the growth at the starting friction ends near jamming, not
+    above the pressure), the radii by the smaller of the axis factors (scaling keeps the
+    grains apart). The grains that would overlap the intruder at full size are left out.
+
+    Returns (positions, full radii, starting scale, box sides (3,), intruder or None)."""
+    pos, rad, sides, intr = loose_cloud(smp)
+    c = smp["compaction"]
+    solid = float(np.sum(4.0 / 3.0 * math.pi * rad ** 3))
+    h, w = chamber_height(smp), smp["D_chamber"]
+    v_box = solid / (1.0 - smp["porosity"] - c["growth_slack"])
+    if smp.get("intruder"):
+        v_box += intruder_volume(smp)
+    k = (v_box / (w * w * h)) ** (1.0 / 3.0)  # the chamber's shape, this volume
+    new_sides = np.array([k * w, k * w, k * h])
+    f = new_sides / sides
+    scale0 = float(f.min())
+    if scale0 >= 1.0:
+        raise ConfigError("sample.compaction.method = 'growth': the loose cloud is already "
+                          "denser than the growth box; lower compaction.growth_slack")
+    pos = pos * f
+    if intr is not None:
+        z = 0.5 * (new_sides[2] - h) + tip_height(smp)
+        intr = intruder_params(smp, np.array([0.5 * new_sides[0], 0.5 * new_sides[1], z]))
+        free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
+                         for p, r in zip(pos, rad)])
+        pos, rad = pos[free], rad[free]
+    return pos, rad, scale0, new_sides, intr
+
+
 class Compaction:
     """Runs the protocol; ``progress(system, stage, wall_stress, unbalanced)`` is called
     every chunk."""
@@ -169,15 +203,55 @@ class Compaction:
                 f"{dg.porosity(s):.4f}. Raise compaction.max_steps.")
         return ok, sig, ub
 
+    def _grow(self, s, full, scale):
+        """Grow every radius by one factor in the fixed box until full size (0. of the
+        protocol with compaction.method = 'growth'): the stress builds up in every shell at
+        once, where walls closing in on a graded cloud let the coarse shells arch over the
+        core. The growth per step is compaction.growth_rate_loose while the grains touch
+        less than once each on average, then compaction.growth_rate (slow enough to stay
+        quasi-static near jamming). The walls stay fixed: a wall servo would answer the
+        growth's brief force peaks on the outer grains by retreating (measured: the box
+        loosened from porosity 0.44 to 0.52 while the grains grew)."""
+        c = self.smp["compaction"]
+        p = self.smp["pressure"]
+        every = int(c["growth_every"])
+        steps0 = s.steps
+        while scale < 1.0:
+            z = 2.0 * touching_in_list(s.pos, s.rad, s.row, s.pj) / s.n
+            rate = c["growth_rate_loose"] if z < 1.0 else c["growth_rate"]
+            scale = min(1.0, scale * (1.0 + rate * every))
+            s.set_radii(full * scale)
+            s.run(every)
+            if (s.steps - steps0) % self.smp["compaction"]["chunk"] < every:
+                ok, sig, ub = is_equilibrated(s, p, self.smp["stress_tol"],
+                                              self.smp["unbalanced_tol"])
+                if self.progress is not None:
+                    self.progress(s, f"radius growth to {scale:.4f}", sig, ub)
+            if s.steps > c["max_steps"]:
+                raise InstabilityError(
+                    f"compaction by radius growth did not reach full size within "
+                    f"compaction.max_steps = {c['max_steps']} steps (scale {scale:.4f}). "
+                    f"Raise compaction.max_steps or compaction.growth_rate.")
+        s.set_time_step(s.time_step, s.safety)  # the step of the full-size grains
+        self.stages.append(("radius growth", c["friction_start_deg"], s.steps,
+                            dg.porosity(s)))
+
     def run(self):
         smp = self.smp
         t0 = time.perf_counter()
-        pos, rad, sides, intr = loose_cloud(smp)
+        growth = smp["compaction"].get("method", "walls") == "growth"
+        if growth:
+            pos, full, scale, sides, intr = growth_cloud(smp)
+            rad = full * scale
+        else:
+            pos, rad, sides, intr = loose_cloud(smp)
         p = smp["pressure"]
         phi = smp["compaction"]["friction_start_deg"]
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
                    walls=Walls.box(0.0, sides), damping=smp["damping"], safety=smp["safety"],
                    intruder=intr, time_step=smp["time_step"])
+        if growth:
+            self._grow(s, full, scale)
         s.walls.servo(p)
         s.servo_max_step = min(s.servo_max_step, smp["compaction"]["max_wall_speed"] * s.dt)
         # 1. compaction at the starting friction, to the target stress

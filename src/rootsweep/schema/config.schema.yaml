@@ -49,6 +49,11 @@ properties:
           friction_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.7, description: tan(phi) is multiplied by this while the porosity is above target}
           chunk: {type: integer, minimum: 10, default: 1000, description: steps between checks}
           max_steps: {type: integer, minimum: 1000, default: 3000000}
+          method: {type: string, enum: [walls, growth], default: walls, description: "walls: the six walls servo a loose cloud to the pressure; growth: the cloud shrunk into a box of the chamber's shape, every radius grown by one factor to full size (the stress builds in every shell at once: a refined packing's coarse shells do not arch over its core), then the walls protocol from there"}
+          growth_slack: {type: number, exclusiveMinimum: 0, maximum: 0.2, default: 0.02, description: "growth: the box holds the full-size grains at porosity + this"}
+          growth_rate: {type: number, exclusiveMinimum: 0, maximum: 0.001, default: 5.0e-6, description: "growth: relative radius growth per step once the grains touch (mean coordination >= 1)"}
+          growth_rate_loose: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 1.0e-4, description: "growth: relative radius growth per step in the loose cloud (mean coordination < 1)"}
+          growth_every: {type: integer, minimum: 1, maximum: 10000, default: 50, description: "growth: steps between radius increments (the neighbour list is rebuilt at each)"}
           max_wall_speed: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "cap of the servo walls' speed [m/s]: faster walls fling grains into each other (and into a thin intruder)"}
       intruder:
         description: "compact the sample around the intruder (tip at tip_height, by default the centre; shaft up through the top wall)"

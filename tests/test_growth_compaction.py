@@ -1,0 +1,93 @@
+"""Compaction by radius growth (sample.compaction.method = growth, issue 12): the grains of a
+cloud shrunk into the chamber grow by one factor to their full size in the fixed box, then
+the wall protocol brings the packing to the pressure. What it must achieve: every radius
+ends exactly at its drawn size, the walls do not move while the grains grow, the neighbour
+list holds every contact the growth creates, and the refined core carries the pressure."""
+
+import math
+
+import numpy as np
+import pytest
+
+from rootsweep import config as cfgmod
+from rootsweep.dem import diagnostics as dg
+from rootsweep.dem.cell_list import touching_in_list
+from rootsweep.dem.system import System, Walls
+from rootsweep.scenes import sample as S
+
+
+def _brute_touching(pos, rad):
+    d = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=-1)
+    r = rad[:, None] + rad[None, :]
+    iu = np.triu_indices(len(rad), 1)
+    return int(np.count_nonzero(d[iu] < r[iu]))
+
+
+def test_set_radii_updates_masses_and_the_neighbour_list():
+    """Growing a loose lattice by 30 % creates contacts: the rebuilt list holds exactly the
+    brute-force touching pairs, the masses and inertias follow at the density, and the
+    skin scales with the mean radius."""
+    rng = np.random.default_rng(4)
+    g = np.arange(6) * 1.1e-3
+    pos = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3) + 2e-3
+    pos += rng.uniform(-5e-5, 5e-5, pos.shape)
+    rad = rng.uniform(0.4e-3, 0.5e-3, len(pos))
+    s = System(pos, rad, walls=Walls.box(0.0, np.full(3, 1.0e-2)))
+    assert touching_in_list(s.pos, s.rad, s.row, s.pj) == 0
+    skin = s.skin
+    s.set_radii(rad * 1.3)
+    assert np.array_equal(s.by_id("rad"), rad * 1.3)
+    n_brute = _brute_touching(s.pos, s.rad)
+    assert n_brute > 50
+    assert touching_in_list(s.pos, s.rad, s.row, s.pj) == n_brute
+    m = 4.0 / 3.0 * math.pi * s.density * (rad * 1.3) ** 3
+    assert np.allclose(s.by_id("inv_m"), 1.0 / m, rtol=1e-14)
+    assert np.allclose(s.by_id("inv_i"), 1.0 / (0.4 * m * (rad * 1.3) ** 2), rtol=1e-14)
+    assert s.skin == pytest.approx(1.3 * skin, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def grown():
+    """A refined slab around an intruder (D_root/D50 = 3, 4 D_root wide), compacted by growth."""
+    cfg = cfgmod.validate({"sample": {
+        "D_chamber": 0.012, "H_chamber": 0.006, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
+        "intruder": {"ratio": 3.0, "tip_height": 0.003},
+        "refinement": {"per_root": 1.5, "per_d50": 0.0, "factor": 1.5, "max_scale": 2.25,
+                       "layers": 3, "core_stress_min": 0.75},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": "growth"}}})
+    smp = cfg["sample"]
+    _, full, scale, sides, _ = S.growth_cloud(smp)
+    c = S.Compaction(smp)
+    seen = {}
+
+    def watch(s, stage, sig, ub):  # the walls while the grains grow
+        if stage.startswith("radius growth"):
+            seen.setdefault("walls", []).append(s.walls.pos.copy())
+    c.progress = watch
+    s = c.run()
+    return smp, s, c, full, scale, sides, seen
+
+
+def test_growth_ends_at_the_drawn_radii_with_the_walls_fixed(grown):
+    smp, s, c, full, scale, sides, seen = grown
+    assert scale < 0.9
+    assert np.array_equal(s.by_id("rad"), full)  # the PSD as drawn, not a product of factors
+    assert c.stages[0][0] == "radius growth"
+    box = np.array([0.0, sides[0], 0.0, sides[1], 0.0, sides[2]])
+    for w in seen["walls"]:
+        assert np.array_equal(w, box)
+    # at the end of the growth the box holds the full-size grains at porosity + slack
+    # (the intruder's volume counted as pores by dg.porosity)
+    solid = float(np.sum(4.0 / 3.0 * math.pi * full ** 3))
+    assert c.stages[0][3] == pytest.approx(1.0 - solid / np.prod(sides), abs=1e-12)
+
+
+def test_growth_packing_is_at_the_pressure_with_its_core_loaded(grown):
+    smp, s, c, *_ = grown
+    ok, sig, ub = S.is_equilibrated(s, smp["pressure"], smp["stress_tol"], smp["unbalanced_tol"])
+    assert ok, (sig, ub)
+    mask, sigma = S.refined_core(s, smp)
+    assert mask.sum() > 100
+    assert sigma >= 0.75 * smp["pressure"]
+    assert abs(dg.porosity(s) - smp["porosity"]) <= smp["porosity_tol"]
