@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from rootsweep.analysis.chamber import convergence, refinement_test
-from rootsweep.workflow import exact, name_values
+from rootsweep.workflow import exact, fmt, name_values
 
 
 @pytest.mark.parametrize("x, text", [(5, "5"), (6.8, "6.8"), (0.1, "0.1"), (1.5, "1.5"),
@@ -18,6 +18,15 @@ def test_exact_spells_the_value_itself(x, text):
 @given(st.floats(min_value=1e-6, max_value=1e6, allow_nan=False))
 def test_exact_reads_back_as_the_same_float(x):
     assert float(exact(x)) == x
+
+
+@pytest.mark.parametrize("x, text", [(1.8 * 6.8, "12.24"), (15.912, "15.912"), (0.1 + 0.2, "0.3"),
+                                     (136.0, "136"), (2.5e-05, "2.5e-05"), (10, "10")])
+def test_main_sweep_names_spell_the_planned_value(x, text):
+    """fmt (the main sweep's wildcards): the planned value, float noise off, written exactly
+    (a 15.912 D50 chamber is named, and so run, as 15.912; 4 digits made it 15.91)."""
+    assert fmt(x) == text
+    assert float(fmt(x)) == pytest.approx(x, rel=1e-12)
 
 
 def test_name_values_reads_every_pair_back():

@@ -19,8 +19,10 @@ import yaml
 
 
 def fmt(x):
-    """Canonical wildcard spelling of a number (4 significant digits, no trailing zeros)."""
-    return f"{float(x):.4g}"
+    """Canonical wildcard spelling of a planned number: the value to 12 significant digits
+    (the noise of the float arithmetic that made it taken off: 1.8 x 6.8 -> 12.24), spelled
+    exactly (``exact``), so the run reads back the value the plan meant (15.912, not 15.91)."""
+    return exact(float(f"{float(x):.12g}"))
 
 
 def exact(x):

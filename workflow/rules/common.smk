@@ -1,5 +1,6 @@
 # Names of the result files, derived from the config. Every number in a file name is
-# spelled by rootsweep.workflow.fmt (4 significant digits), so a run is found by its values.
+# spelled by rootsweep.workflow.fmt (the planned value, written exactly), so a run is found by
+# its values and runs with the value its name says.
 import copy
 
 from rootsweep.config import validate as validate_sections

@@ -24,27 +24,52 @@ import xarray as xr
 from .runs import MODES, run_result
 from .steady_state import SteadyRule
 
-#: sweep variable -> (run-file attribute, SI units, long name)
-RUN_VARIABLES = {
-    "mean_force": ("steady_mean_force", "N", "steady mean axial force (growth: tip; push: "
-                   "tip + shaft)"),
-    "sem_force": ("steady_sem_force", "N", "standard error of mean_force (blocking)"),
-    "mean_pressure": ("steady_mean_pressure", "Pa", "steady mean penetration pressure, "
-                      "force / (pi D_root^2 / 4)"),
-    "sem_pressure": ("steady_sem_pressure", "Pa", "standard error of mean_pressure"),
-    "mean_tip_contact_force": ("mean_tip_contact_force", "N",
-                               "mean normal force of the grain-tip contacts (Fig. 7 <F_tip>)"),
-    "steady_start_depth": ("steady_start_depth", "m", "depth where the steady part starts"),
-    "wall_seconds": ("wall_seconds", "s", "wall-clock time of the run"),
-    "particle_steps_per_s": ("particle_steps_per_s", "s-1", "particles x steps / wall time"),
-    "particles": ("particles", "1", "number of grains"),
-    "steps": ("steps", "1", "time steps of the run"),
-    "D_chamber": ("D_chamber", "m", "width of the chamber"),
-    "D_root": ("D_root", "m", "intruder diameter"),
-    "D50": ("D50", "m", "median grain diameter"),
-    "velocity": ("velocity", "m s-1", "tip velocity"),
-    "inertial_number": ("inertial_number", "1", "inertial number of the penetration"),
+#: run-file key -> (SI units, long name, its name on the (ratio, mode) grid, its name on dim
+#: run); None: not on that dimension. The grid takes the steady runs' mean (seconds and
+#: steps: their sum; force and pressure: the ensemble), dim run every run's own value.
+QUANTITIES = {
+    "steady_mean_force": ("N", "steady mean axial force (growth: tip; push: tip + shaft)",
+                          "mean_force", "run_mean_force"),
+    "steady_sem_force": ("N", "standard error of the steady mean force (blocking)",
+                         "sem_force", None),
+    "steady_mean_pressure": ("Pa", "steady mean penetration pressure, force / (pi D_root^2 / 4)",
+                             "mean_pressure", "run_mean_pressure"),
+    "steady_sem_pressure": ("Pa", "standard error of the steady mean pressure (blocking)",
+                            "sem_pressure", "run_sem_pressure"),
+    "mean_tip_contact_force": ("N", "mean normal force of the grain-tip contacts (Fig. 7 "
+                               "<F_tip>)", "mean_tip_contact_force", None),
+    "steady_start_depth": ("m", "depth where the steady part starts", "steady_start_depth",
+                           "steady_start_depth_run"),
+    "wall_seconds": ("s", "wall-clock time of the run", "wall_seconds", "wall_seconds_run"),
+    "particle_steps_per_s": ("s-1", "particles x steps / wall time", "particle_steps_per_s",
+                             None),
+    "particles": ("1", "number of grains", "particles", "particles_run"),
+    "steps": ("1", "time steps of the run", "steps", None),
+    "D_chamber": ("m", "width of the chamber", "D_chamber", None),
+    "D_root": ("m", "intruder diameter", "D_root", "run_D_root"),
+    "D50": ("m", "median grain diameter", "D50", "run_D50"),
+    "velocity": ("m s-1", "tip velocity", "velocity", None),
+    "inertial_number": ("1", "inertial number of the penetration", "inertial_number", None),
+    "steady_trend": ("1", "relative change of the fitted line across the window", None,
+                     "steady_trend"),
+    "steady_p_value": ("1", "p value of the window's slope (batch means)", None,
+                       "steady_p_value"),
+    "window_D_root": ("1", "length of the steady window / D_root", None, "window_D_root"),
+    "window_D50": ("1", "length of the steady window / D50", None, "window_D50"),
+    "travel_D_root": ("1", "final depth / D_root", None, "travel_D_root"),
+    "travel": ("m", "final depth of the tip", None, "run_travel"),
+    "shaft_force_gradient": ("N m-1", "push: slope of the shaft force against depth (NaN for "
+                             "growth)", None, "shaft_force_gradient"),
+    "shaft_force_gradient_se": ("N m-1", "standard error of the shaft force gradient", None,
+                                "shaft_force_gradient_se"),
+    "max_overlap": ("1", "largest grain overlap / R over the run", None, "max_overlap"),
 }
+
+#: sweep variable on (ratio, mode) -> (run-file key, SI units, long name)
+RUN_VARIABLES = {grid: (key, u, name) for key, (u, name, grid, _) in QUANTITIES.items() if grid}
+
+#: per-run variable on dim run -> (run-file key, SI units, long name)
+PER_RUN = {run: (key, u, name) for key, (u, name, _, run) in QUANTITIES.items() if run}
 
 
 def read_run_attrs(path, rule=None):
@@ -109,30 +134,6 @@ def ensemble(means, sems):
         return float(m[0]), own, math.nan
     spread = float(np.std(m, ddof=1))
     return float(m.mean()), math.sqrt(spread ** 2 / n + own ** 2), spread
-
-
-#: per-run variables of dim ``run`` -> (result key, units, long name)
-PER_RUN = {
-    "run_mean_pressure": ("steady_mean_pressure", "Pa", "mean pressure over the run's window"),
-    "run_sem_pressure": ("steady_sem_pressure", "Pa", "its blocking standard error"),
-    "run_mean_force": ("steady_mean_force", "N", "mean force over the run's window"),
-    "steady_trend": ("steady_trend", "1", "relative change of the fitted line across the "
-                     "window"),
-    "steady_p_value": ("steady_p_value", "1", "p value of the window's slope (batch means)"),
-    "window_D_root": ("window_D_root", "1", "length of the steady window / D_root"),
-    "window_D50": ("window_D50", "1", "length of the steady window / D50"),
-    "travel_D_root": ("travel_D_root", "1", "final depth / D_root"),
-    "run_travel": ("travel", "m", "final depth of the tip"),
-    "run_D_root": ("D_root", "m", "intruder diameter"),
-    "run_D50": ("D50", "m", "median grain diameter"),
-    "shaft_force_gradient": ("shaft_force_gradient", "N m-1", "push: slope of the shaft "
-                             "force against depth (NaN for growth)"),
-    "shaft_force_gradient_se": ("shaft_force_gradient_se", "N m-1", "its standard error"),
-    "steady_start_depth_run": ("steady_start_depth", "m", "depth where the window starts"),
-    "max_overlap": ("max_overlap", "1", "largest grain overlap / R over the run"),
-    "wall_seconds_run": ("wall_seconds", "s", "wall-clock time of the run"),
-    "particles_run": ("particles", "1", "grains"),
-}
 
 
 #: below SteadyRule.ratio_split, an entry planned as an ensemble (several packings) needs
