@@ -194,6 +194,15 @@ def transpose_pairs(row, pj, n):
     return counting_sort(pj, n)
 
 
+@njit(cache=True, inline="always")
+def _near(pos, rad, skin, i, j):
+    d = 0.0
+    for a in range(3):
+        d += (pos[j, a] - pos[i, a]) ** 2
+    cut = rad[i] + rad[j] + skin
+    return d < cut * cut
+
+
 @njit(cache=True)
 def brute_force_pairs(pos, rad, skin):
     """O(N^2) reference: all pairs i < j with gap < skin, as two arrays (for tests)."""
@@ -201,22 +210,14 @@ def brute_force_pairs(pos, rad, skin):
     cnt = 0
     for i in range(n):
         for j in range(i + 1, n):
-            d = 0.0
-            for a in range(3):
-                d += (pos[j, a] - pos[i, a]) ** 2
-            cut = rad[i] + rad[j] + skin
-            if d < cut * cut:
+            if _near(pos, rad, skin, i, j):
                 cnt += 1
     pi = np.empty(cnt, dtype=np.int64)
     pjs = np.empty(cnt, dtype=np.int64)
     cnt = 0
     for i in range(n):
         for j in range(i + 1, n):
-            d = 0.0
-            for a in range(3):
-                d += (pos[j, a] - pos[i, a]) ** 2
-            cut = rad[i] + rad[j] + skin
-            if d < cut * cut:
+            if _near(pos, rad, skin, i, j):
                 pi[cnt] = i
                 pjs[cnt] = j
                 cnt += 1

@@ -33,26 +33,18 @@ def image_contacts(pos, rad, row, pj, shift, length, hist):
         for k in range(row[i], row[i + 1]):
             touching[k] = _branch2(pos, i, pj[k], shift[k], length) < (rad[i] + rad[pj[k]]) ** 2
     cnt = int(touching.sum())
-    ci = np.empty(cnt, dtype=np.int64)
-    cj = np.empty(cnt, dtype=np.int64)
-    delta = np.empty(cnt)
-    branch = np.empty((cnt, 3))
-    shear = np.empty((cnt, 3))
-    roll = np.empty((cnt, 3))
-    q = 0
-    for i in range(n):
-        for k in range(row[i], row[i + 1]):
-            if not touching[k]:
-                continue
-            j = pj[k]
-            ci[q] = i
-            cj[q] = j
-            delta[q] = rad[i] + rad[j] - math.sqrt(_branch2(pos, i, j, shift[k], length))
-            for a in range(3):
-                branch[q, a] = pos[j, a] + shift[k, a] * length[a] - pos[i, a]
-                shear[q, a] = hist[k, a]
-                roll[q, a] = hist[k, 3 + a]
-            q += 1
+    ci, cj, delta = np.empty(cnt, dtype=np.int64), np.empty(cnt, dtype=np.int64), np.empty(cnt)
+    branch, shear, roll = np.empty((cnt, 3)), np.empty((cnt, 3)), np.empty((cnt, 3))
+    owner = np.repeat(np.arange(n), np.diff(row))  # the row (grain i) of every pair k
+    for q, k in enumerate(np.flatnonzero(touching)):
+        i, j = owner[k], pj[k]
+        ci[q] = i
+        cj[q] = j
+        delta[q] = rad[i] + rad[j] - math.sqrt(_branch2(pos, i, j, shift[k], length))
+        for a in range(3):
+            branch[q, a] = pos[j, a] + shift[k, a] * length[a] - pos[i, a]
+            shear[q, a] = hist[k, a]
+            roll[q, a] = hist[k, 3 + a]
     return ci, cj, delta, branch, shear, roll
 
 

@@ -12,6 +12,7 @@ import math
 from numba import njit
 
 from .contact_law import sphere_pair_geometry, sphere_pair_law, sphere_surface
+from .accumulate import add6
 from .intruder import (I_AX, I_AY, I_CS, I_K, I_R, I_REP, I_VSHAFT, I_VTIP, KEY_CONE,
                        REP_CHAIN, SLOT, intruder_gap)
 from .sphere_chain import chain_index_range, chain_layout, find_slot, release_slots
@@ -70,12 +71,7 @@ def intruder_on_grain(px, py, pz, r_p, vx, vy, vz, wx, wy, wz, intr, hrow,
             hrow[b], hrow[b + 1], hrow[b + 2], hrow[b + 3], hrow[b + 4], hrow[b + 5],
             dt, ec, alpha_s, alpha_r, tan_phi, eta_r, True, rolling)
         _keep_springs(hrow, b, s0, s1, s2, m0, m1, m2)
-        fx += gfx
-        fy += gfy
-        fz += gfz
-        tx += gtx
-        ty += gty
-        tz += gtz
+        fx, fy, fz, tx, ty, tz = add6(fx, fy, fz, tx, ty, tz, gfx, gfy, gfz, gtx, gty, gtz)
         if on_tip:
             tfx -= gfx  # reaction on the intruder
             tfy -= gfy

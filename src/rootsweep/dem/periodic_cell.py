@@ -34,22 +34,13 @@ import numpy as np
 from numba import njit, prange
 
 from .contact_law import stiffnesses
+from .accumulate import add_pair, block_extremes, column_sums, put6, store6
 from .simulate import (BLOCK, DEEP_OVERLAP, DONE, NONFINITE, REBUILD,  # noqa: F401 (codes)
                        Particles, add_reactions, integrate_grain, pair_contact)
 
 # how an axis of the cell deforms
 MODE_RATE = 0    # prescribed dL/dt (lvel), zero: a fixed side
 MODE_STRESS = 1  # stress servo to target[a]
-
-
-@njit(cache=True, inline="always")
-def _store(frc, trq, i, fx, fy, fz, tx, ty, tz):
-    frc[i, 0] = fx
-    frc[i, 1] = fy
-    frc[i, 2] = fz
-    trq[i, 0] = tx
-    trq[i, 1] = ty
-    trq[i, 2] = tz
 
 
 @njit(cache=True, parallel=True)
@@ -78,12 +69,8 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
                 dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
             if not touch:
                 continue
-            fx -= cfx
-            fy -= cfy
-            fz -= cfz
-            tx += tix
-            ty += tiy
-            tz += tiz
+            fx, fy, fz, tx, ty, tz = add_pair(fx, fy, fz, tx, ty, tz, cfx, cfy, cfz, tix, tiy,
+                                              tiz)
             sx += cfx * dx
             sy += cfy * dy
             sz += cfz * dz
@@ -95,14 +82,9 @@ def pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc
             rmin = ri if ri < rad[j] else rad[j]
             if delta / rmin > worst:
                 worst = delta / rmin
-        _store(frc, trq, i, fx, fy, fz, tx, ty, tz)
+        store6(frc, trq, i, fx, fy, fz, tx, ty, tz)
         ovr[i] = worst
-        srow[i, 0] = sx
-        srow[i, 1] = sy
-        srow[i, 2] = sz
-        srow[i, 3] = kx
-        srow[i, 4] = ky
-        srow[i, 5] = kz
+        put6(srow, i, sx, sy, sz, kx, ky, kz)
 
 
 @njit(cache=True, parallel=True)
@@ -120,7 +102,7 @@ def gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow
         for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
             fx, fy, fz, tx, ty, tz = add_reactions(i, out, trow, tlist, frc[i, 0], frc[i, 1],
                                                    frc[i, 2], trq[i, 0], trq[i, 1], trq[i, 2])
-            _store(frc, trq, i, fx, fy, fz, tx, ty, tz)
+            store6(frc, trq, i, fx, fy, fz, tx, ty, tz)
             if ovr[i] > omax:
                 omax = ovr[i]
             integrate_grain(i, pos, vel, omg, fx, fy, fz, tx, ty, tz, dt, damping, inv_m[i],
@@ -205,13 +187,8 @@ def advance(nsteps, particles, pairs, cell, prm, info):
         pair_forces(pos, vel, omg, rad, row, pj, shift, length, edot, hist, out, frc, trq,
                     ovr, srow, dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
         vol = length[0] * length[1] * length[2]
-        for a in range(3):
-            sig[a] = 0.0
-            stiff[a] = 0.0
-        for i in range(n):
-            for a in range(3):
-                sig[a] += srow[i, a]
-                stiff[a] += srow[i, 3 + a]
+        column_sums(srow, 0, sig)
+        column_sums(srow, 3, stiff)
         for a in range(3):
             sig[a] /= vol
             stiff[a] /= vol
@@ -223,16 +200,7 @@ def advance(nsteps, particles, pairs, cell, prm, info):
             since[a] = length[a] / build[a]
         gather_integrate(pos, vel, omg, inv_m, inv_i, pos0, frc, trq, ovr, out, trow, tlist,
                          dt, damping, de, since, b_disp, b_ov, b_bad)
-        dmax = 0.0
-        omax = 0.0
-        bad = -1
-        for b in range(nb):
-            if b_disp[b] > dmax:
-                dmax = b_disp[b]
-            if b_ov[b] > omax:
-                omax = b_ov[b]
-            if bad < 0 and b_bad[b] >= 0:
-                bad = b_bad[b]
+        dmax, omax, bad = block_extremes(b_disp, b_ov, b_bad)
         info[0] = omax
         info[1] = bad
         info[2] = dmax

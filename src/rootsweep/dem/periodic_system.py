@@ -17,7 +17,7 @@ from .diagnostics import image_contacts
 from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
 from .periodic import build_pairs_periodic, periodic_grid, wrap
 from .system import (ConfigError, ContactLaw, InstabilityError, ParticleViews, Walls,
-                     check_range)
+                     check_range, inverse_mass_inertia)
 from .intruder import no_intruder
 from .timestep import a_priori_time_step, gershgorin_rows
 
@@ -58,12 +58,9 @@ class PeriodicSystem(ParticleViews):
         self.pos = wrap(pos, np.zeros(3), length)
         self.vel = np.zeros((n, 3)) if vel is None else np.array(vel, dtype=float)
         self.omg = np.zeros((n, 3)) if omg is None else np.array(omg, dtype=float)
-        mass = 4.0 / 3.0 * math.pi * self.density * rad ** 3
-        self.inv_m = 1.0 / mass
-        self.inv_i = 1.0 / (0.4 * mass * rad ** 2)
+        self.inv_m, self.inv_i = inverse_mass_inertia(rad, self.density)
         self.ids = np.arange(n, dtype=np.int64) if ids is None else np.array(ids, dtype=np.int64)
-        self.frc = np.zeros((n, 3))
-        self.trq = np.zeros((n, 3))
+        self.frc, self.trq = np.zeros((n, 3)), np.zeros((n, 3))
         self.skin = 0.2 * float(rad.mean()) if skin is None else check_range(
             "skin", skin, 0, None, lo_open=True)
         self.max_overlap = float(max_overlap)

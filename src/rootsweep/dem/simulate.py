@@ -39,6 +39,7 @@ import numpy as np
 from numba import njit, prange
 
 from .contact_law import sphere_pair_geometry, sphere_pair_law, sphere_surface, stiffnesses
+from .accumulate import add6, add_pair, block_extremes, column_sums, load6, put6, store6
 from .integrator import kick_drift
 from .intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_REP,
                        I_VTIP, I_ZTIP, I_ZTOP, NACC, REP_ANALYTIC)
@@ -123,18 +124,8 @@ def pair_contact(k, hist, out, xi, yi, zi, xj, yj, zj, ri, rj, vxi, vyi, vzi, vx
         wxi, wyi, wzi, wxj, wyj, wzj,
         hist[k, 0], hist[k, 1], hist[k, 2], hist[k, 3], hist[k, 4], hist[k, 5],
         dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
-    hist[k, 0] = fsx
-    hist[k, 1] = fsy
-    hist[k, 2] = fsz
-    hist[k, 3] = mrx
-    hist[k, 4] = mry
-    hist[k, 5] = mrz
-    out[k, 0] = cfx
-    out[k, 1] = cfy
-    out[k, 2] = cfz
-    out[k, 3] = tjx
-    out[k, 4] = tjy
-    out[k, 5] = tjz
+    put6(hist, k, fsx, fsy, fsz, mrx, mry, mrz)
+    put6(out, k, cfx, cfy, cfz, tjx, tjy, tjz)
     return True, delta, cfx, cfy, cfz, tix, tiy, tiz
 
 
@@ -179,12 +170,7 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
         yi = pos[i, 1]
         zi = pos[i, 2]
         ri = rad[i]
-        vxi = vel[i, 0]
-        vyi = vel[i, 1]
-        vzi = vel[i, 2]
-        wxi = omg[i, 0]
-        wyi = omg[i, 1]
-        wzi = omg[i, 2]
+        vxi, vyi, vzi, wxi, wyi, wzi = load6(vel, omg, i)
         fast_i = False
         fi = False
         if zone:
@@ -207,22 +193,13 @@ def pair_forces(pos, vel, omg, rad, row, pj, hist, out, frc, trq, ovr,
                 wxi, wyi, wzi, omg[j, 0], omg[j, 1], omg[j, 2],
                 dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
             if touch:
-                fx -= cfx
-                fy -= cfy
-                fz -= cfz
-                tx += tix
-                ty += tiy
-                tz += tiz
+                fx, fy, fz, tx, ty, tz = add_pair(fx, fy, fz, tx, ty, tz, cfx, cfy, cfz, tix,
+                                                  tiy, tiz)
                 rmin = ri if ri < rad[j] else rad[j]
                 ratio = delta / rmin
                 if ratio > worst:
                     worst = ratio
-        frc[i, 0] = fx
-        frc[i, 1] = fy
-        frc[i, 2] = fz
-        trq[i, 0] = tx
-        trq[i, 1] = ty
-        trq[i, 2] = tz
+        store6(frc, trq, i, fx, fy, fz, tx, ty, tz)
         ovr[i] = worst
 
 
@@ -250,12 +227,7 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
         omax = 0.0
         bad = -1
         for i in range(b * BLOCK, min((b + 1) * BLOCK, n)):
-            fx = frc[i, 0]
-            fy = frc[i, 1]
-            fz = frc[i, 2]
-            tx = trq[i, 0]
-            ty = trq[i, 1]
-            tz = trq[i, 2]
+            fx, fy, fz, tx, ty, tz = load6(frc, trq, i)
             still = zone and frozen[i] != 0
             if not still:
                 fx, fy, fz, tx, ty, tz = add_reactions(i, out, trow, tlist, fx, fy, fz, tx,
@@ -292,12 +264,8 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                     pos[i, 0], pos[i, 1], pos[i, 2], ri, vel[i, 0], vel[i, 1], vel[i, 2],
                     omg[i, 0], omg[i, 1], omg[i, 2], intr, ihist[i],
                     dt, ec, alpha_s, alpha_r, tan_phi, eta_r, rolling)
-                fx += gfx
-                fy += gfy
-                fz += gfz
-                tx += gtx
-                ty += gty
-                tz += gtz
+                fx, fy, fz, tx, ty, tz = add6(fx, fy, fz, tx, ty, tz, gfx, gfy, gfz, gtx, gty,
+                                              gtz)
                 b_acc[b, A_TIP_FX] += tfx
                 b_acc[b, A_TIP_FX + 1] += tfy
                 b_acc[b, A_TIP_FX + 2] += tfz
@@ -312,12 +280,7 @@ def gather_integrate(pos, vel, omg, rad, inv_m, inv_i, pos0, frc, trq, ovr, out,
                     b_ovf[b] = 1
                 if still and ntip + nshaft > 0.0:
                     wake[i] = 1
-            frc[i, 0] = fx
-            frc[i, 1] = fy
-            frc[i, 2] = fz
-            trq[i, 0] = tx
-            trq[i, 1] = ty
-            trq[i, 2] = tz
+            store6(frc, trq, i, fx, fy, fz, tx, ty, tz)
             if still:
                 if wake[i] != 0:
                     frozen[i] = 0
@@ -398,23 +361,11 @@ def advance(nsteps, particles, pairs, walls, prm, intruder, info):
                          wall_pos, wall_mode, wall_on, ec, dt, damping, intr, ihist,
                          alpha_s, alpha_r, tan_phi, eta_r, rolling, zone, frozen, wake,
                          b_wf, b_wk, b_disp, b_ov, b_bad, b_acc, b_ovf)
-        dmax = 0.0
+        dmax, omax, bad = block_extremes(b_disp, b_ov, b_bad)
+        column_sums(b_wf, 0, wall_force)
+        column_sums(b_wk, 0, wall_stiff)
         ovf = 0
-        omax = 0.0
-        bad = -1
-        for w in range(6):
-            wall_force[w] = 0.0
-            wall_stiff[w] = 0.0
         for b in range(nb):
-            for w in range(6):
-                wall_force[w] += b_wf[b, w]
-                wall_stiff[w] += b_wk[b, w]
-            if b_disp[b] > dmax:
-                dmax = b_disp[b]
-            if b_ov[b] > omax:
-                omax = b_ov[b]
-            if bad < 0 and b_bad[b] >= 0:
-                bad = b_bad[b]
             for q in range(NACC):
                 acc[q] += b_acc[b, q]
             ovf += b_ovf[b]

@@ -26,6 +26,12 @@ class ConfigError(ValueError):
     """A parameter is outside its allowed range (raised before any compute)."""
 
 
+def inverse_mass_inertia(rad, density):
+    """(1 / m, 1 / I) of solid spheres: m = 4/3 pi rho r^3, I = 2/5 m r^2."""
+    mass = 4.0 / 3.0 * math.pi * density * rad ** 3
+    return 1.0 / mass, 1.0 / (0.4 * mass * rad ** 2)
+
+
 def check_range(name, value, lo=None, hi=None, lo_open=False, hi_open=False):
     """Raise ConfigError naming the key and the allowed range if value is outside it."""
     try:
@@ -199,12 +205,9 @@ class System(ParticleViews):
         self.rad = rad.copy()
         self.vel = np.zeros((n, 3)) if vel is None else np.array(vel, dtype=float)
         self.omg = np.zeros((n, 3)) if omg is None else np.array(omg, dtype=float)
-        mass = 4.0 / 3.0 * math.pi * self.density * rad ** 3
-        self.inv_m = 1.0 / mass
-        self.inv_i = 1.0 / (0.4 * mass * rad ** 2)
+        self.inv_m, self.inv_i = inverse_mass_inertia(rad, self.density)
         self.ids = np.arange(n, dtype=np.int64) if ids is None else np.array(ids, dtype=np.int64)
-        self.frc = np.zeros((n, 3))
-        self.trq = np.zeros((n, 3))
+        self.frc, self.trq = np.zeros((n, 3)), np.zeros((n, 3))
         self.intr = no_intruder() if intruder is None else padded(intruder)
         k = int(self.intr[I_K])
         if intruder_hist is None:
@@ -401,9 +404,7 @@ class System(ParticleViews):
         rad = np.ascontiguousarray(rad_by_id[self.ids])
         ratio = float(rad.mean() / self.rad.mean())
         self.rad = rad
-        mass = 4.0 / 3.0 * math.pi * self.density * rad ** 3
-        self.inv_m = 1.0 / mass
-        self.inv_i = 1.0 / (0.4 * mass * rad ** 2)
+        self.inv_m, self.inv_i = inverse_mass_inertia(rad, self.density)
         self.skin *= ratio
         self.servo_max_step *= ratio
         self.rebuild(check=False)  # no step was taken with the old list at the new sizes
