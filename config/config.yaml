@@ -80,19 +80,20 @@ chamber_study:
     - ratio: 6.8
       unit: root          # widths, tip_depth and rref in D_root
       tip_depth: 1.5
-      # 2-5 D_root unrefined (wall servo); 10 and 20 D_root refined with R_ref = 1 D_root
-      # (the cheapest inside the seed spread at 5 D_root) and compacted by radius growth:
-      # compacted by the wall servo, a refined 10 D_root slab's core carried 8.9 kPa of 100
-      # (the coarse shells arched over it), by growth 88 kPa
+      # every packing compacted by radius growth (compacted by the wall servo, a refined
+      # 10 D_root slab's core carried 8.9 kPa of 100: the coarse shells arched over it; by
+      # growth 88 kPa); 2 and 3 D_root unrefined, from 5 D_root on refined with R_ref =
+      # 1 D_root (the cheapest R_ref inside the seed spread at 5 D_root)
       widths: [2, 3, 5, 10, 20]
       seeds: [0]
-      refine_from: 10
+      refine_from: 5
       rref: 1
-      refined_compaction: growth
+      compaction: growth
+      # the same runs on wall-servo packings at these widths (the protocol's share)
+      protocol_widths: [2, 3, 5]
       # the refinement error: R_ref against the unrefined packing at one width (growth,
-      # both walls), the unrefined packings' seeds for the spread; growth_rref: the same
-      # R_ref compacted by radius growth (the two protocols against each other)
-      refinement_test: {width: 5, rref: [1, 1.5], growth_rref: [1], seeds: [0, 1]}
+      # both walls, wall-servo packings), the unrefined packings' seeds for the spread
+      refinement_test: {width: 5, rref: [1, 1.5], seeds: [0, 1]}
       # measured: in rigid boxes 2 and 3 D_root wide the intruder's volume compresses the
       # slab until an overlap passes max_overlap (growth: 78 MPa with the tip 1.77 D_root
       # above the base, 62 MPa at 1.24 D_root): no result (the runs stop with the error)

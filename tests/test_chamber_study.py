@@ -142,22 +142,44 @@ def test_growth_compacted_packings_are_named_and_planned():
     assert plan.parse_rref("none") == (None, "walls")
     with pytest.raises(ValueError, match="allowed"):
         plan.parse_rref("1_comp~shake")
-    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[5, 10], seeds=[0],
-                 refine_from=10, rref=1, refined_compaction="growth",
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[3, 10], seeds=[0],
+                 refine_from=10, rref=1, compaction="growth", protocol_widths=[3],
                  refinement_test=dict(width=5, rref=[1], growth_rref=[1], seeds=[0]))
     rows = plan.study_runs(study, ["growth"], ["fixed", "lateral_servo"])
     by = {(r["width"], r["rref"], r["comp"], r["walls"]): r for r in rows}
-    assert len(rows) == 2 * 4  # per wall: 5 unrefined, 10 growth, 5 R_ref 1 walls and growth
+    # per wall: the series at 3 (unrefined) and 10 (R_ref 1), both by growth; the protocol
+    # test at 3 (wall servo); the refinement test at 5: unrefined and R_ref 1 by the wall
+    # servo, R_ref 1 by growth
+    assert len(rows) == 2 * 6
+    assert {r["role"] for r in rows if r["width"] == 3.0 and r["comp"] == "walls"} == \
+        {"protocol"}
     p = by[(10.0, 1.0, "growth", "fixed")]["path"]
     assert "_rref~1_comp~growth_seed~0.h5" in p
     kv = name_values(p)
     assert kv["rref"] == "1" and kv["comp"] == "growth" and kv["wroot"] == "10"
+    assert by[(3.0, None, "growth", "fixed")]["path"].endswith("_rref~none_comp~growth_seed~0.h5")
     assert "_comp~" not in by[(5.0, 1.0, "walls", "fixed")]["path"]
     assert "_comp~" not in by[(5.0, None, "walls", "fixed")]["path"]
+    assert "_comp~growth" in by[(5.0, 1.0, "growth", "fixed")]["path"]
     smp = plan.study_sample({"D50": 0.001, "compaction": {"chunk": 500}}, {"per_root": 2.0},
                             {"factor": 1.5, "max_scale": 3.0, "layers": 4},
                             6.8, "root", 1.5, 10, 1.0, 0, "growth")
     assert smp["compaction"] == {"chunk": 500, "method": "growth"}
+
+
+def test_protocol_test_pairs_each_series_run_with_the_other_protocol():
+    from rootsweep.analysis.chamber import protocol_test
+    study = dict(STUDY, compaction="growth", protocol_widths=[3])
+    rows = [dict(_row("lateral_servo", 3, 4e6), comp="growth"),
+            dict(_row("lateral_servo", 3, 3.8e6), comp="walls"),
+            dict(_row("fixed", 3, 40e6, steady=False, window=40e6), comp="growth"),
+            dict(_row("fixed", 3, 30e6), comp="walls")]
+    out = {r["walls"]: r for r in protocol_test(rows, study)}
+    assert out["lateral_servo"]["rel_diff"] == pytest.approx(-0.05)
+    assert out["lateral_servo"]["measure"] == "steady mean"
+    # one of the pair not steady: both by their equal-depth window means
+    assert out["fixed"]["rel_diff"] == pytest.approx(-0.25)
+    assert out["fixed"]["measure"] == "equal-depth window"
 
 
 def test_plan_sample_is_a_slab_of_one_height():

@@ -61,10 +61,14 @@ def series_rref(study, width):
 
 
 def series_comp(study, width):
-    """The compaction of the width series at `width`: the study's refined_compaction for the
-    refined packings (default walls), walls for the unrefined ones."""
-    return study.get("refined_compaction", "walls") if series_rref(study, width) is not None \
-        else "walls"
+    """The compaction of the width series' packings: the study's ``compaction`` (default
+    walls), one protocol at every width."""
+    return study.get("compaction", "walls")
+
+
+def other_comp(comp):
+    """The other compaction protocol (the protocol test's)."""
+    return "walls" if comp == "growth" else "growth"
 
 
 def refusal(study, mode, walls, width):
@@ -82,8 +86,10 @@ def study_runs(study, modes, walls):
     """Every run of one study, as dicts (mode, walls, width, rref, seed, role, path): the
     width series (role "series": every mode and boundary, each seed) and the refinement test
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
-    width; its ``growth_rref`` entries compacted by radius growth). A run in both keeps its
-    first role; refused runs (``refusal``) are left out."""
+    width, compacted by the wall servo; its ``growth_rref`` entries by radius growth) and the
+    protocol test (role "protocol": at each of ``protocol_widths`` the series' runs on
+    packings of the other compaction protocol). A run in more than one keeps its first role;
+    refused runs (``refusal``) are left out."""
     rows, seen = [], set()
 
     def add(role, mode, wall, width, rref, seed, comp="walls"):
@@ -110,6 +116,11 @@ def study_runs(study, modes, walls):
                 add("refinement", "growth", b, t["width"], r, 0)
             for r in t.get("growth_rref", []) or []:
                 add("refinement", "growth", b, t["width"], r, 0, "growth")
+    for w in study.get("protocol_widths", []) or []:
+        for m in modes:
+            for b in walls:
+                add("protocol", m, b, w, series_rref(study, w), 0,
+                    other_comp(series_comp(study, w)))
     return rows
 
 

@@ -15,7 +15,7 @@ rule compact_chamber:
         "results/chamber/packings/ratio~{ratio}_top~{top}_w{unit}~{width}_rref~{rref}_seed~{seed}.h5",
     wildcard_constraints:
         unit="root|d50",
-        rref=r"none|[0-9.e+-]+(_comp~growth)?",
+        rref=r"(none|[0-9.e+-]+)(_comp~growth)?",
         seed=r"[0-9]+",
     log:
         "results/chamber/logs/compact_ratio~{ratio}_top~{top}_w{unit}~{width}_rref~{rref}_seed~{seed}.log",
@@ -41,7 +41,7 @@ rule penetrate_chamber:
         mode="growth|push",
         walls=CS_WALLS,
         unit="root|d50",
-        rref=r"none|[0-9.e+-]+(_comp~growth)?",
+        rref=r"(none|[0-9.e+-]+)(_comp~growth)?",
         seed=r"[0-9]+",
     log:
         "results/chamber/logs/mode~{mode}_walls~{walls}_ratio~{ratio}_top~{top}_w{unit}~{width}_rref~{rref}_seed~{seed}.log",

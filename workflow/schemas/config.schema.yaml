@@ -108,7 +108,8 @@ properties:
             seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
             refine_from: {type: [number, "null"], description: "widths from this on are refined with rref (null: none)"}
             rref: {type: number, exclusiveMinimum: 0, maximum: 100, description: "refinement radius R_ref, in the unit"}
-            refined_compaction: {type: string, enum: [walls, growth], description: "compaction of the refined packings of the width series (sample.compaction.method; the unrefined ones: walls)"}
+            compaction: {type: string, enum: [walls, growth], description: "compaction of every packing of the width series (sample.compaction.method; default walls)"}
+            protocol_widths: {type: array, items: {type: number, exclusiveMinimum: 1}, description: "widths at which the series' runs are repeated on packings of the other compaction protocol"}
             refused:
               type: array
               description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"

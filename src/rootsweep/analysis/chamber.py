@@ -28,7 +28,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
-from ..plan import series_comp, series_rref
+from ..plan import other_comp, series_comp, series_rref
 from ..workflow import name_values
 from .runs import run_result, window_mean
 from .steady_state import SteadyRule
@@ -179,6 +179,36 @@ def refinement_test(rows, study):
     return out
 
 
+def protocol_test(rows, study):
+    """At each of the study's protocol_widths, per mode and boundary type: the series' run
+    against the same run on a packing of the other compaction protocol (same width, R_ref and
+    seed), compared by their steady means where both are steady, else by their means over the
+    common depth window; rel_diff = (other - series) / series."""
+    out = []
+    for w in study.get("protocol_widths", []) or []:
+        rref, comp = series_rref(study, w), series_comp(study, w)
+        for mode in study["modes"]:
+            for b in study["walls"]:
+                pair = []
+                for c in (comp, other_comp(comp)):
+                    hit = [r for r in rows if (r["mode"], r["walls"], r["width"], r["seed"],
+                                               r["comp"]) == (mode, b, float(w), 0, c)
+                           and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)]
+                    pair.append(hit[0] if hit else None)
+                if None in pair:
+                    continue
+                a, o = pair
+                steady = a["steady"] and o["steady"]
+                key = "steady_mean_pressure" if steady else "window_mean_pressure"
+                out.append(dict(mode=mode, walls=b, width=float(w),
+                                rref=math.nan if rref is None else float(rref),
+                                series_comp=comp, other_comp=other_comp(comp),
+                                series_pressure=a[key], other_pressure=o[key],
+                                rel_diff=(o[key] - a[key]) / a[key],
+                                measure="steady mean" if steady else "equal-depth window"))
+    return out
+
+
 def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.05):
     """The study's table (dimension run), its refinement test (dimension ref) and its
     convergence checks (dimension check), with the converged width per mode as attrs."""
@@ -191,6 +221,7 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
         raise ValueError("chamber study: no run files")
     conv = convergence(rows, study, bracket_tol, successive_tol)
     ref = refinement_test(rows, study)
+    proto = protocol_test(rows, study)
     data = {k: ("run", np.array([r[k] for r in rows])) for k in rows[0]}
     units = {"width": "D_root" if rows[0]["unit"] == "root" else "D50", "rref": "same as width",
              "steady_mean_pressure": "Pa", "steady_sem_pressure": "Pa",
@@ -206,13 +237,17 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
         for k in ref[0]:
             ds[f"ref_{k}"] = ("ref", np.array([r[k] for r in ref]),
                               {"units": {"pressure": "Pa", "seconds": "s"}.get(k, "1")})
+    if proto:
+        for k in proto[0]:
+            ds[f"proto_{k}"] = ("proto", np.array([r[k] for r in proto]),
+                                {"units": "Pa" if k.endswith("pressure") else "1"})
     ds.attrs.update(ratio=float(study["ratio"]), unit=study.get("unit", "root"),
                     tip_depth=float(study["tip_depth"]), bracket_tol=bracket_tol,
                     successive_tol=successive_tol,
                     refine_from=float(study["refine_from"])
                     if study.get("refine_from") is not None else math.nan,
                     rref=float(study.get("rref", math.nan)),
-                    refined_compaction=str(study.get("refined_compaction", "walls")),
+                    compaction=str(study.get("compaction", "walls")),
                     refused=json.dumps(study.get("refused", []) or []))
     for m, v in conv.items():
         ds.attrs[f"converged_width_{m}"] = float(v["converged_width"])
@@ -237,4 +272,20 @@ def refinement_markdown(ds):
             f"{float(ds.ref_pressure[i]) / 1e6:.2f} ({ds.ref_measure.values[i]}) | "
             f"{'-' if math.isnan(rr) else f'{100 * float(ds.ref_error[i]):+.1f} %'} | "
             f"{100 * float(ds.ref_spread[i]):.1f} % |")
+    return "\n".join(lines)
+
+
+def protocol_markdown(ds):
+    """The protocol test as a markdown table (README)."""
+    if "proto_mode" not in ds:
+        return ""
+    lines = ["| width [D_root] | mode | walls | series (compaction) [MPa] | other compaction "
+             "[MPa] | other / series - 1 | measure |", "|---|---|---|---|---|---|---|"]
+    for i in range(ds.sizes["proto"]):
+        lines.append(
+            f"| {float(ds.proto_width[i]):g} | {ds.proto_mode.values[i]} | "
+            f"{ds.proto_walls.values[i]} | {float(ds.proto_series_pressure[i]) / 1e6:.2f} "
+            f"({ds.proto_series_comp.values[i]}) | "
+            f"{float(ds.proto_other_pressure[i]) / 1e6:.2f} ({ds.proto_other_comp.values[i]}) | "
+            f"{100 * float(ds.proto_rel_diff[i]):+.1f} % | {ds.proto_measure.values[i]} |")
     return "\n".join(lines)

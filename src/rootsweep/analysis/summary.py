@@ -318,7 +318,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         for key, val in cds.attrs.items():
             if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
                                                                 "refine_from", "rref",
-                                                                "refined_compaction"):
+                                                                "compaction"):
                 attrs[f"chamber_{key}"] = val
         attrs["chamber_source"] = str(path)
 

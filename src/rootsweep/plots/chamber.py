@@ -19,7 +19,7 @@ WALL_STYLE = {"fixed": dict(marker="s", ls="-", label="rigid walls (BC3-like)"),
 def _series(ds, mode, walls):
     """The width series of one mode and boundary (seed 0, the study's refinement)."""
     rf, rref = ds.attrs.get("refine_from", math.nan), ds.attrs.get("rref", math.nan)
-    refined_comp = ds.attrs.get("refined_compaction", "walls")
+    series_comp = ds.attrs.get("compaction", "walls")
     comps = ds["comp"].values if "comp" in ds else ["walls"] * ds.sizes["run"]
     keep = []
     for i in range(ds.sizes["run"]):
@@ -29,8 +29,7 @@ def _series(ds, mode, walls):
         w, r = float(ds["width"].values[i]), float(ds["rref"].values[i])
         refined = not math.isnan(rf) and w >= rf
         want = rref if refined else math.nan
-        comp = refined_comp if refined else "walls"
-        if ((math.isnan(want) and math.isnan(r)) or r == want) and str(comps[i]) == comp:
+        if ((math.isnan(want) and math.isnan(r)) or r == want) and str(comps[i]) == series_comp:
             keep.append(i)
     keep.sort(key=lambda i: float(ds["width"].values[i]))
     return keep
