@@ -61,6 +61,9 @@ chamber_study:
       seeds: [0]
       refine_from: 4
       rref: 1.0
+      # the series compacted by radius growth (as the default study), the refinement test's
+      # packings by the wall servo
+      compaction: growth
       refinement_test: {width: 4, rref: [1.0], seeds: [0]}
 bench:
   particles: [2000]

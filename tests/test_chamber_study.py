@@ -49,7 +49,7 @@ def _row(walls, width, p, sem=0.05e6, steady=True, rref=None, seed=0, window=Non
     if rref is None:
         rref = 1.5 if width >= 10 else math.nan
     return dict(mode=mode, walls=walls, width=float(width), rref=float(rref), seed=seed,
-                comp="walls",
+                comp="walls", bottom=math.nan,
                 steady=steady, steady_mean_pressure=p if steady else math.nan,
                 steady_sem_pressure=sem if steady else math.nan,
                 window_mean_pressure=p if window is None else window, grains=1000,
@@ -180,6 +180,44 @@ def test_protocol_test_pairs_each_series_run_with_the_other_protocol():
     # one of the pair not steady: both by their equal-depth window means
     assert out["fixed"]["rel_diff"] == pytest.approx(-0.25)
     assert out["fixed"]["measure"] == "equal-depth window"
+
+
+def test_vertical_test_runs_a_deeper_slab_of_the_same_width():
+    """vertical_test: the series' runs at one width in a slab with more soil below the tip,
+    named top~<top>_bot~<margin>, taller by BELOW_SLACK x the extra margin, the tip as far
+    below the top; the analysis pairs each with the series' run (equal-depth windows where
+    either is not steady) and keeps it out of the width series."""
+    from rootsweep import plan
+    from rootsweep.analysis.chamber import convergence, vertical_test
+    from rootsweep.scenes.sample import BELOW_SLACK
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[10], seeds=[0], refine_from=5,
+                 rref=1, compaction="growth",
+                 vertical_test=dict(width=10, bottom=3, walls=["fixed"], modes=["growth"]))
+    rows = plan.study_runs(study, ["growth", "push"], ["fixed", "lateral_servo"])
+    deep = [r for r in rows if r["role"] == "vertical"]
+    assert len(rows) == 5 and len(deep) == 1
+    assert "_top~1.5_bot~3_wroot~10_rref~1_comp~growth_seed~0.h5" in deep[0]["path"]
+    assert plan.parse_top("1.5_bot~3") == (1.5, 3.0) and plan.parse_top("1.5") == (1.5, None)
+    mt = {"per_root": 2.0, "per_d50": 30.0, "bottom_margin_root": 0.75,
+          "bottom_margin_d50": 3.0}
+    ref = {"factor": 1.5, "max_scale": 3.0, "layers": 4}
+    a = plan.study_sample({"D50": 0.001}, mt, ref, 6.8, "root", 1.5, 10, 1, 0, "growth")
+    b = plan.study_sample({"D50": 0.001}, mt, ref, 6.8, "root", 1.5, 10, 1, 0, "growth", 3.0)
+    d_root = 6.8e-3
+    assert b["H_chamber"] - a["H_chamber"] == pytest.approx(BELOW_SLACK * 2.25 * d_root)
+    assert b["H_chamber"] - b["intruder"]["tip_height"] == pytest.approx(1.5 * d_root)
+    series = _row("fixed", 10, 30e6, steady=False, window=30e6, rref=1)
+    deeper = dict(_row("fixed", 10, 24e6, steady=False, window=24e6, rref=1), bottom=3.0)
+    for r in (series, deeper):
+        r["comp"] = "growth"
+    out = vertical_test([series, deeper], study)
+    assert len(out) == 1 and out[0]["rel_diff"] == pytest.approx(-0.2)
+    assert out[0]["measure"] == "equal-depth window"
+    # the deeper slab is not a point of the width series
+    servo = dict(_row("lateral_servo", 10, 8e6, rref=1), comp="growth")
+    conv = convergence([series, deeper, servo], dict(study, walls=["fixed", "lateral_servo"],
+                                                      modes=["growth"]))
+    assert [c["kind"] for c in conv["growth"]["checks"]] == ["bracket"]
 
 
 def test_plan_sample_is_a_slab_of_one_height():

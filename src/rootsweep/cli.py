@@ -70,13 +70,21 @@ def _compact(args):
     attrs["D50"] = smp["D50"]
     attrs["D_chamber"] = smp["D_chamber"]
     attrs["H_chamber"] = float(smp.get("H_chamber") or smp["D_chamber"])
+    attrs["compaction_method"] = smp["compaction"].get("method", "walls")
+    core = ""
+    if smp.get("refinement"):
+        from .scenes.sample import refined_core
+        mask, sigma = refined_core(s, smp)
+        attrs["refined_core_stress"] = float(sigma)
+        attrs["refined_core_grains"] = int(mask.sum())
+        core = f", refined core {sigma / 1e3:.1f} kPa ({int(mask.sum())} grains)"
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
     print(f"{args.out}: {s.n} grains, porosity {ds.attrs['porosity']:.4f}, wall stresses "
           f"{', '.join(f'{v / 1e3:.2f}' for v in ds['wall_stress'].values)} kPa, "
           f"unbalanced {ds.attrs['unbalanced_force_ratio']:.4f}, coordination "
           f"{ds.attrs['coordination_number']:.3f}, {s.steps} steps, "
-          f"{info['wall_seconds']:.1f} s")
+          f"{info['wall_seconds']:.1f} s ({attrs['compaction_method']}){core}")
     return 0
 
 

@@ -36,22 +36,35 @@ def parse_rref(token):
     return (None if value == "none" else float(value)), comp
 
 
-def tag(study, width, rref, seed, comp="walls"):
+def top_token(top, bottom=None):
+    """The value of a name's top key: the tip's depth below the top, then ``_bot~<margin>``
+    for a slab whose bottom margin (soil left below the tip at the end of the travel) is
+    not the penetration section's (the vertical test)."""
+    return exact(top) + ("" if bottom is None else f"_bot~{exact(bottom)}")
+
+
+def parse_top(token):
+    """(top, bottom margin or None) from a name's top token (top_token's inverse)."""
+    value, _, bottom = token.partition("_bot~")
+    return float(value), (float(bottom) if bottom else None)
+
+
+def tag(study, width, rref, seed, comp="walls", bottom=None):
     """The key~value pairs naming one packing of a study."""
     unit = study.get("unit", "root")
     if unit not in UNITS:
         raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
-    return (f"ratio~{exact(study['ratio'])}_top~{exact(study['tip_depth'])}"
+    return (f"ratio~{exact(study['ratio'])}_top~{top_token(study['tip_depth'], bottom)}"
             f"_w{unit}~{exact(width)}_rref~{rref_token(rref, comp)}_seed~{int(seed)}")
 
 
-def packing_path(study, width, rref, seed, comp="walls"):
-    return f"results/chamber/packings/{tag(study, width, rref, seed, comp)}.h5"
+def packing_path(study, width, rref, seed, comp="walls", bottom=None):
+    return f"results/chamber/packings/{tag(study, width, rref, seed, comp, bottom)}.h5"
 
 
-def run_path(study, mode, walls, width, rref, seed, comp="walls"):
+def run_path(study, mode, walls, width, rref, seed, comp="walls", bottom=None):
     return (f"results/chamber/runs/mode~{mode}_walls~{walls}_"
-            f"{tag(study, width, rref, seed, comp)}.h5")
+            f"{tag(study, width, rref, seed, comp, bottom)}.h5")
 
 
 def series_rref(study, width):
@@ -88,19 +101,22 @@ def study_runs(study, modes, walls):
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
     width, compacted by the wall servo; its ``growth_rref`` entries by radius growth) and the
     protocol test (role "protocol": at each of ``protocol_widths`` the series' runs on
-    packings of the other compaction protocol). A run in more than one keeps its first role;
-    refused runs (``refusal``) are left out."""
+    packings of the other compaction protocol) and the vertical test (role "vertical": at
+    ``vertical_test.width`` the series' runs in a slab with ``bottom`` of soil left below
+    the tip instead of the penetration section's margin). A run in more than one keeps its
+    first role; refused runs (``refusal``) are left out."""
     rows, seen = [], set()
 
-    def add(role, mode, wall, width, rref, seed, comp="walls"):
-        path = run_path(study, mode, wall, width, rref, seed, comp)
+    def add(role, mode, wall, width, rref, seed, comp="walls", bottom=None):
+        path = run_path(study, mode, wall, width, rref, seed, comp, bottom)
         if refusal(study, mode, wall, width) is not None:
             return
         if path not in seen:
             seen.add(path)
             rows.append(dict(mode=mode, walls=wall, width=float(width),
                              rref=None if rref is None else float(rref), seed=int(seed),
-                             comp=comp, role=role, path=path))
+                             comp=comp, bottom=None if bottom is None else float(bottom),
+                             role=role, path=path))
 
     for w in study["widths"]:
         for seed in study.get("seeds", [0]):
@@ -121,15 +137,24 @@ def study_runs(study, modes, walls):
             for b in walls:
                 add("protocol", m, b, w, series_rref(study, w), 0,
                     other_comp(series_comp(study, w)))
+    v = study.get("vertical_test")
+    if v:
+        w = v["width"]
+        for m in v.get("modes", modes):
+            for b in v.get("walls", walls):
+                add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
+                    v["bottom"])
     return rows
 
 
 def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, seed,
-                 comp="walls"):
+                 comp="walls", bottom=None):
     """The sample section of one packing: D_chamber = width, the slab's height (the tip
     `top` below the top, the travel and its margin below: scenes/sample.tall_chamber),
     the packing seed, the refinement (R_ref = rref in the unit) when rref is not None and
-    the compaction method (`comp`: walls or growth, sample.compaction.method).
+    the compaction method (`comp`: walls or growth, sample.compaction.method) and, with
+    `bottom`, that much soil left below the tip at the end of the travel (max_travel's
+    bottom margin in the unit).
     Every length argument is in the unit (D_root or D50); sample["D50"] in m."""
     if unit not in UNITS:
         raise ValueError(f"chamber_study: unit = {unit!r}, allowed {UNITS}")
@@ -137,6 +162,8 @@ def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, 
     ratio = float(ratio)
     scale = ratio * d50 if unit == "root" else d50
     w = float(width) * scale
+    if bottom is not None:
+        max_travel = dict(max_travel or {}, **{f"bottom_margin_{unit}": float(bottom)})
     height, tip = tall_chamber(w, ratio * d50, d50, max_travel, tip_depth=float(top) * scale)
     smp = dict(sample, D_chamber=w, H_chamber=height, seed=int(seed),
                intruder={"ratio": ratio, "tip_height": tip})

@@ -16,6 +16,7 @@ rule compact_chamber:
     wildcard_constraints:
         unit="root|d50",
         rref=r"(none|[0-9.e+-]+)(_comp~growth)?",
+        top=r"[0-9.e+-]+(_bot~[0-9.e+-]+)?",
         seed=r"[0-9]+",
     log:
         "results/chamber/logs/compact_ratio~{ratio}_top~{top}_w{unit}~{width}_rref~{rref}_seed~{seed}.log",
@@ -42,6 +43,7 @@ rule penetrate_chamber:
         walls=CS_WALLS,
         unit="root|d50",
         rref=r"(none|[0-9.e+-]+)(_comp~growth)?",
+        top=r"[0-9.e+-]+(_bot~[0-9.e+-]+)?",
         seed=r"[0-9]+",
     log:
         "results/chamber/logs/mode~{mode}_walls~{walls}_ratio~{ratio}_top~{top}_w{unit}~{width}_rref~{rref}_seed~{seed}.log",

@@ -312,6 +312,7 @@ def cs_runs(study):
 def cs_sample(w):
     """The sample section of a study packing (rootsweep.plan.study_sample)."""
     rref, comp = plan.parse_rref(w.rref)
+    top, bottom = plan.parse_top(w.top)
     return plan.study_sample(config["sample"], config["penetration"].get("max_travel"),
-                             CS["refinement"], w.ratio, w.unit, w.top, w.width, rref, w.seed,
-                             comp)
+                             CS["refinement"], w.ratio, w.unit, top, w.width, rref, w.seed,
+                             comp, bottom)

@@ -110,6 +110,16 @@ properties:
             rref: {type: number, exclusiveMinimum: 0, maximum: 100, description: "refinement radius R_ref, in the unit"}
             compaction: {type: string, enum: [walls, growth], description: "compaction of every packing of the width series (sample.compaction.method; default walls)"}
             protocol_widths: {type: array, items: {type: number, exclusiveMinimum: 1}, description: "widths at which the series' runs are repeated on packings of the other compaction protocol"}
+            vertical_test:
+              type: object
+              additionalProperties: false
+              description: "the series' runs at one width in a slab with `bottom` (in the unit) of soil left below the tip at the end of the travel instead of penetration.max_travel's bottom margin"
+              properties:
+                width: {type: number, exclusiveMinimum: 1}
+                bottom: {type: number, exclusiveMinimum: 0, maximum: 100}
+                walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
+                modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
+              required: [width, bottom]
             refused:
               type: array
               description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"

@@ -59,7 +59,7 @@ def run_row(path, rule):
     return dict(
         path=str(path), mode=r["mode"], walls=kv.get("walls", r.get("walls", "")),
         unit=unit, width=width, rref=math.nan if kv["rref"] == "none" else float(kv["rref"]),
-        comp=kv.get("comp", "walls"), seed=int(kv["seed"]), grains=int(r["particles"]), D_root=d_root, D50=d50,
+        comp=kv.get("comp", "walls"), bottom=float(kv.get("bot", "nan")), seed=int(kv["seed"]), grains=int(r["particles"]), D_root=d_root, D50=d50,
         D_chamber_per_root=float(r["D_chamber"]) / d_root,
         D_chamber_per_d50=float(r["D_chamber"]) / d50,
         steady=bool(r["steady"]), steady_reason=str(r["steady_reason"]),
@@ -94,7 +94,7 @@ def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
         for r in rows:
             same_ref = (math.isnan(r["rref"]) and rref is None) or r["rref"] == rref
             if (r["mode"], r["walls"], r["width"], r["seed"]) == (mode, walls, w, 0) \
-                    and same_ref and r["comp"] == comp:
+                    and same_ref and r["comp"] == comp and math.isnan(r["bottom"]):
                 return r
         return None
 
@@ -145,12 +145,13 @@ def refinement_test(rows, study):
         return []
     out = []
     for b in study["walls"]:
-        base = [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+        rows_b = [r for r in rows if math.isnan(r["bottom"])]
+        base = [r for r in rows_b if r["mode"] == "growth" and r["walls"] == b
                 and r["width"] == t["width"] and math.isnan(r["rref"])
                 and r["seed"] in t["seeds"] and r["comp"] == "walls"]
         wanted = [(float(rr), "walls") for rr in t["rref"]] + \
             [(float(rr), "growth") for rr in t.get("growth_rref", []) or []]
-        refs = {(rr, comp): [r for r in rows if r["mode"] == "growth" and r["walls"] == b
+        refs = {(rr, comp): [r for r in rows_b if r["mode"] == "growth" and r["walls"] == b
                              and r["width"] == t["width"] and r["rref"] == rr
                              and r["comp"] == comp and r["seed"] == 0]
                 for rr, comp in wanted}
@@ -193,7 +194,8 @@ def protocol_test(rows, study):
                 for c in (comp, other_comp(comp)):
                     hit = [r for r in rows if (r["mode"], r["walls"], r["width"], r["seed"],
                                                r["comp"]) == (mode, b, float(w), 0, c)
-                           and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)]
+                           and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)
+                           and math.isnan(r["bottom"])]
                     pair.append(hit[0] if hit else None)
                 if None in pair:
                     continue
@@ -206,6 +208,39 @@ def protocol_test(rows, study):
                                 series_pressure=a[key], other_pressure=o[key],
                                 rel_diff=(o[key] - a[key]) / a[key],
                                 measure="steady mean" if steady else "equal-depth window"))
+    return out
+
+
+def vertical_test(rows, study):
+    """At vertical_test.width, per mode and boundary type: the series' run against the run
+    in the slab with more soil below the tip (vertical_test.bottom), both by their means over
+    the same depth window (the last SteadyRule.min_travel of the planned travel) and by their
+    steady means where both are steady; rel_diff = (deep - series) / series."""
+    v = study.get("vertical_test")
+    if not v:
+        return []
+    w = float(v["width"])
+    rref, comp = series_rref(study, w), series_comp(study, w)
+    out = []
+    for mode in v["modes"] if "modes" in v else study["modes"]:
+        for b in v["walls"] if "walls" in v else study["walls"]:
+            pair = []
+            for deep in (False, True):
+                hit = [r for r in rows if (r["mode"], r["walls"], r["width"], r["seed"],
+                                           r["comp"]) == (mode, b, w, 0, comp)
+                       and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)
+                       and (r["bottom"] == float(v["bottom"]) if deep
+                            else math.isnan(r["bottom"]))]
+                pair.append(hit[0] if hit else None)
+            if None in pair:
+                continue
+            a, d = pair
+            steady = a["steady"] and d["steady"]
+            key = "steady_mean_pressure" if steady else "window_mean_pressure"
+            out.append(dict(mode=mode, walls=b, width=w, bottom=float(v["bottom"]),
+                            series_pressure=a[key], deep_pressure=d[key],
+                            rel_diff=(d[key] - a[key]) / a[key],
+                            measure="steady mean" if steady else "equal-depth window"))
     return out
 
 
@@ -222,6 +257,7 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
     conv = convergence(rows, study, bracket_tol, successive_tol)
     ref = refinement_test(rows, study)
     proto = protocol_test(rows, study)
+    vert = vertical_test(rows, study)
     data = {k: ("run", np.array([r[k] for r in rows])) for k in rows[0]}
     units = {"width": "D_root" if rows[0]["unit"] == "root" else "D50", "rref": "same as width",
              "steady_mean_pressure": "Pa", "steady_sem_pressure": "Pa",
@@ -241,6 +277,10 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
         for k in proto[0]:
             ds[f"proto_{k}"] = ("proto", np.array([r[k] for r in proto]),
                                 {"units": "Pa" if k.endswith("pressure") else "1"})
+    if vert:
+        for k in vert[0]:
+            ds[f"vert_{k}"] = ("vert", np.array([r[k] for r in vert]),
+                               {"units": "Pa" if k.endswith("pressure") else "1"})
     ds.attrs.update(ratio=float(study["ratio"]), unit=study.get("unit", "root"),
                     tip_depth=float(study["tip_depth"]), bracket_tol=bracket_tol,
                     successive_tol=successive_tol,
@@ -288,4 +328,21 @@ def protocol_markdown(ds):
             f"({ds.proto_series_comp.values[i]}) | "
             f"{float(ds.proto_other_pressure[i]) / 1e6:.2f} ({ds.proto_other_comp.values[i]}) | "
             f"{100 * float(ds.proto_rel_diff[i]):+.1f} % | {ds.proto_measure.values[i]} |")
+    return "\n".join(lines)
+
+
+def vertical_markdown(ds):
+    """The vertical test as a markdown table (README)."""
+    if "vert_mode" not in ds:
+        return ""
+    lines = ["| width [D_root] | mode | walls | series slab [MPa] | soil below the tip +"
+             " | deeper slab [MPa] | deeper / series - 1 | measure |",
+             "|---|---|---|---|---|---|---|---|"]
+    for i in range(ds.sizes["vert"]):
+        lines.append(
+            f"| {float(ds.vert_width[i]):g} | {ds.vert_mode.values[i]} | "
+            f"{ds.vert_walls.values[i]} | {float(ds.vert_series_pressure[i]) / 1e6:.2f} | "
+            f"bottom margin {float(ds.vert_bottom[i]):g} | "
+            f"{float(ds.vert_deep_pressure[i]) / 1e6:.2f} | "
+            f"{100 * float(ds.vert_rel_diff[i]):+.1f} % | {ds.vert_measure.values[i]} |")
     return "\n".join(lines)

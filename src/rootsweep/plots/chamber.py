@@ -21,6 +21,7 @@ def _series(ds, mode, walls):
     rf, rref = ds.attrs.get("refine_from", math.nan), ds.attrs.get("rref", math.nan)
     series_comp = ds.attrs.get("compaction", "walls")
     comps = ds["comp"].values if "comp" in ds else ["walls"] * ds.sizes["run"]
+    bottoms = ds["bottom"].values if "bottom" in ds else np.full(ds.sizes["run"], np.nan)
     keep = []
     for i in range(ds.sizes["run"]):
         if str(ds["mode"].values[i]) != mode or str(ds["walls"].values[i]) != walls \
@@ -29,7 +30,8 @@ def _series(ds, mode, walls):
         w, r = float(ds["width"].values[i]), float(ds["rref"].values[i])
         refined = not math.isnan(rf) and w >= rf
         want = rref if refined else math.nan
-        if ((math.isnan(want) and math.isnan(r)) or r == want) and str(comps[i]) == series_comp:
+        if ((math.isnan(want) and math.isnan(r)) or r == want) and str(comps[i]) == series_comp \
+                and math.isnan(float(bottoms[i])):
             keep.append(i)
     keep.sort(key=lambda i: float(ds["width"].values[i]))
     return keep
