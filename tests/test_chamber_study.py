@@ -286,3 +286,13 @@ def test_chamber_files_to_fig5_end_to_end(tmp_path):
                      fig_chamber(ds, tmp_path / "fc.png"),
                      fig_chamber_curves(ds, tmp_path / "fcc.png")):
         assert png.stat().st_size > 5000 and pdf.stat().st_size > 1000
+    # a stored sweep file with its study replaced by another analysis file (one run fewer):
+    # the new table and verdict, nothing of the old one
+    store.write(chamber_dataset(paths[1:], study), tmp_path / "chamber2.h5")
+    summary.replace_chamber_study(tmp_path / "sweep.h5", tmp_path / "chamber2.h5",
+                                  tmp_path / "sweep2.h5")
+    again = from_sweep(store.read(tmp_path / "sweep2.h5"))
+    assert again.sizes["run"] == 2 and again.attrs["converged_width_growth"] == 5.0
+    assert store.read(tmp_path / "sweep2.h5").attrs["chamber_source"].endswith("chamber2.h5")
+    png, _ = plots.fig5_sensitivity(tmp_path / "sweep2.h5", tmp_path / "f5b.png")
+    assert png.stat().st_size > 5000

@@ -4,7 +4,9 @@ from rootsweep.workflow import as_list, logged, named
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:
     from rootsweep import store
-    from rootsweep.analysis.chamber import chamber_dataset, refinement_markdown
+    from rootsweep.analysis.chamber import (chamber_dataset, protocol_markdown,
+                                            refinement_markdown, series_markdown,
+                                            vertical_markdown)
     from rootsweep.analysis.steady_state import SteadyRule
     from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves
 
@@ -16,4 +18,9 @@ with logged(sm) as log:
     log.info("wrote %s: %d runs, %d steady; converged width %s",
              sm.output.analysis, ds.sizes["run"], int(ds["steady"].sum()),
              {k: v for k, v in ds.attrs.items() if k.startswith("converged_width")})
-    log.info("refinement test:\n%s", refinement_markdown(ds))
+    for name, table in (("width series", series_markdown(ds)),
+                        ("refinement test", refinement_markdown(ds)),
+                        ("protocol test", protocol_markdown(ds)),
+                        ("vertical test", vertical_markdown(ds))):
+        if table:
+            log.info("%s:\n%s", name, table)

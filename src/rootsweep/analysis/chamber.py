@@ -346,3 +346,42 @@ def vertical_markdown(ds):
             f"{float(ds.vert_deep_pressure[i]) / 1e6:.2f} | "
             f"{100 * float(ds.vert_rel_diff[i]):+.1f} % | {ds.vert_measure.values[i]} |")
     return "\n".join(lines)
+
+
+def series_markdown(ds):
+    """The width series as a markdown table (README): per width, the grains and every
+    (mode, walls) pressure, steady mean +/- SEM or, not steady, the equal-depth window mean,
+    with the run's largest overlap."""
+    from ..plots.chamber import _series
+    modes = [m for m in ("growth", "push") if m in set(ds["mode"].values.tolist())]
+    walls = [b for b in ("fixed", "lateral_servo", "servo") if b in set(ds["walls"].values.tolist())]
+    cells, grains = {}, {}
+    for m in modes:
+        for b in walls:
+            for i in _series(ds, m, b):
+                w = float(ds["width"].values[i])
+                grains[w] = int(ds["grains"].values[i])
+                ovl = float(ds["max_overlap"].values[i])
+                if bool(ds["steady"].values[i]):
+                    txt = (f"{float(ds['steady_mean_pressure'].values[i]) / 1e6:.2f} +/- "
+                           f"{float(ds['steady_sem_pressure'].values[i]) / 1e6:.2f} steady")
+                else:
+                    txt = (f"{float(ds['window_mean_pressure'].values[i]) / 1e6:.1f} window, "
+                           f"**not steady**")
+                cells[(w, m, b)] = f"{txt} (overlap {ovl:.2f})"
+    refused = json.loads(ds.attrs.get("refused", "[]") or "[]")
+    head = " | ".join(f"{m}, {b} [MPa]" for m in modes for b in walls)
+    lines = [f"| width [{ds.attrs.get('unit', 'root')}] | grains | {head} |",
+             "|" + "---|" * (2 + len(modes) * len(walls))]
+    for w in sorted(grains):
+        row = []
+        for m in modes:
+            for b in walls:
+                c = cells.get((w, m, b))
+                if c is None:
+                    why = [r for r in refused if r["walls"] == b and float(r["width"]) == w]
+                    c = "no result: " + why[0]["why"].split(" (")[0].replace(
+                        "penetration.max_overlap", "max_overlap") if why else "-"
+                row.append(c)
+        lines.append(f"| {w:g} | {grains[w]:,} | " + " | ".join(row) + " |")
+    return "\n".join(lines)

@@ -157,6 +157,37 @@ def triaxial_attrs(path, prefix):
     return out
 
 
+def attach_chamber_study(ds, attrs, path):
+    """ds with the chamber study's per-run table (the analysis file at `path`) as chamber_*
+    on dim chamber_run, its verdict and settings into attrs as chamber_* (Fig. 5a)."""
+    cds = store.read(path)
+    keep = {f"chamber_{v}": cds[v].rename(run="chamber_run") for v in cds.data_vars
+            if cds[v].dims == ("run",)}
+    ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
+    for key, val in cds.attrs.items():
+        if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
+                                                            "refine_from", "rref",
+                                                            "compaction"):
+            attrs[f"chamber_{key}"] = val
+    attrs["chamber_source"] = str(path)
+    return ds
+
+
+def replace_chamber_study(sweep_path, chamber_path, out):
+    """A stored sweep file with its chamber study replaced by the analysis file at
+    chamber_path, written to out (Fig. 5a then regenerates from stored results only:
+    plots.fig5_sensitivity(out, ...))."""
+    ds = store.read(sweep_path)
+    ds = ds.drop_vars([v for v in ds.data_vars if v.startswith("chamber_")])
+    if "chamber_run" in ds.dims:
+        ds = ds.drop_dims("chamber_run")
+    attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("chamber_")}
+    ds = attach_chamber_study(ds, attrs, chamber_path)
+    ds.attrs = attrs
+    store.write(ds, out)
+    return out
+
+
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
@@ -311,16 +342,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     for k, path in enumerate(chamber_study):
         if k:
             raise ValueError("analyse: one chamber-study file at a time (chamber_study)")
-        cds = store.read(path)
-        keep = {f"chamber_{v}": cds[v].rename(run="chamber_run") for v in cds.data_vars
-                if cds[v].dims == ("run",)}
-        ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
-        for key, val in cds.attrs.items():
-            if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
-                                                                "refine_from", "rref",
-                                                                "compaction"):
-                attrs[f"chamber_{key}"] = val
-        attrs["chamber_source"] = str(path)
+        ds = attach_chamber_study(ds, attrs, path)
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),
