@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from rootsweep import plots
+from rootsweep.plots._common import LAST, layout_problems
 from rootsweep.analysis import summary
 from rootsweep.report import headline_rows, run_rate, write_report
 from synthetic_results import write_run, write_study
@@ -22,6 +23,8 @@ def _is_png_and_pdf(png, pdf):
     assert png.suffix == ".png" and pdf.suffix == ".pdf" and pdf.stem == png.stem
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 5000
     assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 1000
+    # readable at a glance: no legend over data points, no text written over another
+    assert layout_problems(LAST["figure"]) == [], png.name
     return True
 
 
@@ -217,3 +220,24 @@ def test_pile_line_beyond_the_table_is_said_not_extrapolated():
     assert "critical-state 38.5°: 12.6 MPa" in row[2]
     assert "periodic, 8,000 grains, porosity 0.404" in row[0]
     assert row[3].startswith("not comparable")
+
+
+def test_layout_check_sees_a_covered_point_and_overlapping_labels():
+    """layout_problems (asserted for every figure above) finds a legend drawn over data
+    points and two labels written over each other, and passes the same figure mended."""
+    from rootsweep.plots._common import new_figure
+    fig, (ax,) = new_figure()
+    ax.plot([0, 1, 2], [0, 1, 2], "o-", label="data")
+    ax.plot([0.05], [1.95], "s", label="a point in the corner")
+    ax.legend(loc="upper left")
+    ax.text(1.0, 0.5, "x2 chamber")
+    ax.text(1.02, 0.5, "2.0")
+    found = layout_problems(fig)
+    assert any("legend covers" in f for f in found)
+    assert any("'x2 chamber' is written over '2.0'" in f for f in found)
+    fig2, (ax2,) = new_figure()
+    ax2.plot([0, 1, 2], [0, 1, 2], "o-", label="data")
+    ax2.text(1.0, 0.3, "x2 chamber")
+    ax2.text(1.0, 1.7, "2.0")
+    fig2.legend(loc="outside lower center")
+    assert layout_problems(fig2) == []

@@ -26,6 +26,44 @@ def note(ax, text):
             fontsize=9, color="0.4", wrap=True)
 
 
+#: the last figure saved (tests read its layout: layout_problems)
+LAST = {}
+
+
+def layout_problems(fig):
+    """What a reader could not read at a glance, as a list of sentences: a data point under a
+    legend drawn inside its axes, and two texts written over each other within one axes
+    (annotations, notes; tick labels are left to matplotlib)."""
+    from matplotlib.lines import Line2D
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for k, ax in enumerate(fig.axes):
+        leg = ax.get_legend()
+        if leg is not None and leg.get_visible():
+            box = leg.get_window_extent(renderer)
+            for line in ax.get_lines():
+                if not isinstance(line, Line2D) or not line.get_visible():
+                    continue
+                xy = line.get_xydata()
+                if len(xy) == 0 or line.get_marker() in (None, "", "None", " "):
+                    continue
+                pts = ax.transData.transform(xy)
+                inside = (pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & \
+                    (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1)
+                if inside.any():
+                    out.append(f"axes {k}: the legend covers {int(inside.sum())} point(s) of "
+                               f"{line.get_label()!r}")
+        texts = [t for t in ax.texts if t.get_visible() and t.get_text().strip()]
+        boxes = [t.get_window_extent(renderer) for t in texts]
+        for i in range(len(texts)):
+            for j in range(i + 1, len(texts)):
+                if boxes[i].overlaps(boxes[j]):
+                    out.append(f"axes {k}: {texts[i].get_text()!r} is written over "
+                               f"{texts[j].get_text()!r}")
+    return out
+
+
 def save(fig, out):
     """Write out (PNG) and the PDF beside it, each atomically; returns (png, pdf)."""
     png = Path(out).with_suffix(".png")
@@ -35,6 +73,7 @@ def save(fig, out):
         tmp = path.with_name(f".{path.name}.tmp")
         fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
         os.replace(tmp, path)
+    LAST["figure"] = fig
     return png, pdf
 
 
