@@ -101,8 +101,8 @@ chamber_study:
       # slab until an overlap passes max_overlap (growth: 78 MPa with the tip 1.77 D_root
       # above the base, 62 MPa at 1.24 D_root): no result (the runs stop with the error)
       refused:
-        - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa (growth, tip 1.77 D_root above the base): the rigid box cannot hold the intruder's volume"}
-        - {walls: fixed, width: 3, why: "overlap > penetration.max_overlap (0.75) at 62 MPa (growth, tip 1.24 D_root above the base): the rigid box cannot hold the intruder's volume"}
+        - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa (growth, tip 1.77 D_root above the base): the rigid box cannot hold the intruder's volume (measured on the wall-servo packing)"}
+        - {walls: fixed, width: 3, why: "overlap > penetration.max_overlap (0.75) at 62 MPa (growth, tip 1.24 D_root above the base): the rigid box cannot hold the intruder's volume (measured on the wall-servo packing)"}
 analysis:
   force_ratios: [0.03, 6.8]
   # Fig. 5a and the report draw on the stored chamber study (`snakemake -j2 chamber_study`)

@@ -32,30 +32,39 @@ LAST = {}
 
 def layout_problems(fig):
     """What a reader could not read at a glance, as a list of sentences: a data point under a
-    legend drawn inside its axes, and two texts written over each other within one axes
-    (annotations, notes; tick labels are left to matplotlib)."""
+    legend drawn inside its axes or under a text, and two texts written over each other
+    within one axes (annotations, notes; tick labels are left to matplotlib)."""
     from matplotlib.lines import Line2D
+    from matplotlib.text import Text
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     out = []
     for k, ax in enumerate(fig.axes):
-        leg = ax.get_legend()
-        if leg is not None and leg.get_visible():
-            box = leg.get_window_extent(renderer)
-            for line in ax.get_lines():
-                if not isinstance(line, Line2D) or not line.get_visible():
-                    continue
-                xy = line.get_xydata()
-                if len(xy) == 0 or line.get_marker() in (None, "", "None", " "):
-                    continue
-                pts = ax.transData.transform(xy)
+        points = []  # (label, display coordinates of its markers)
+        for line in ax.get_lines():
+            if not isinstance(line, Line2D) or not line.get_visible():
+                continue
+            xy = line.get_xydata()
+            if len(xy) == 0 or line.get_marker() in (None, "", "None", " "):
+                continue
+            points.append((line.get_label(), ax.transData.transform(xy)))
+
+        def covered(box, what):
+            for label, pts in points:
                 inside = (pts[:, 0] > box.x0) & (pts[:, 0] < box.x1) & \
                     (pts[:, 1] > box.y0) & (pts[:, 1] < box.y1)
                 if inside.any():
-                    out.append(f"axes {k}: the legend covers {int(inside.sum())} point(s) of "
-                               f"{line.get_label()!r}")
+                    out.append(f"axes {k}: {what} covers {int(inside.sum())} point(s) of "
+                               f"{label!r}")
+
+        leg = ax.get_legend()
+        if leg is not None and leg.get_visible():
+            covered(leg.get_window_extent(renderer), "the legend")
         texts = [t for t in ax.texts if t.get_visible() and t.get_text().strip()]
-        boxes = [t.get_window_extent(renderer) for t in texts]
+        # the text's own box (an annotation's leader line is not text)
+        boxes = [Text.get_window_extent(t, renderer) for t in texts]
+        for t, box in zip(texts, boxes):
+            covered(box, f"the text {t.get_text()!r}")
         for i in range(len(texts)):
             for j in range(i + 1, len(texts)):
                 if boxes[i].overlaps(boxes[j]):

@@ -92,8 +92,10 @@ def draw_series(ax, ds, mode, unit_label=True):
     for r in json.loads(ds.attrs.get("refused", "[]") or "[]"):
         if r.get("mode", mode) == mode and r["walls"] in WALL_STYLE:
             ax.axvline(float(r["width"]), color=COLOURS[mode], lw=0.6, ls=(0, (1, 3)))
-            ax.text(float(r["width"]), 0.03, f" {r['walls']}: no result\n (see README)",
-                    transform=ax.get_xaxis_transform(), fontsize=7, color="0.3")
+            # along its line (two refused widths side by side do not overwrite each other)
+            ax.text(float(r["width"]), 0.97, f"{r['walls']}: no result ",
+                    transform=ax.get_xaxis_transform(), fontsize=7, color="0.3",
+                    rotation=90, va="top", ha="right")
     cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
     if math.isfinite(cw):
         ax.axvline(cw, color="0.3", lw=0.8, ls=":")

@@ -34,30 +34,56 @@ def point_label(lever, value):
     return f"{short} {v}".strip()
 
 
-#: label offsets tried in turn [points]: right of the point, above, below, further out
-OFFSETS = ((4, 3), (4, -9), (4, 11), (4, -17), (-4, 3), (-4, -9), (4, 19), (4, -25))
+#: label offsets tried in turn [points]: right of the point, above, below, left, further out
+OFFSETS = tuple((sx * r, dy) for r in (4, 10, 18) for dy in (3, -9, 11, -17, 19, -25)
+                for sx in (1, -1))
 
 
-def _place_labels(ax, labels, size=6):
+def _overlap(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def _place_labels(ax, labels, obstacles, size=6):
     """Annotate each (x, y, text) at the first offset whose box (estimated from the text
-    length) overlaps no label already placed."""
-    ax.autoscale_view()
+    length, in display coordinates once the layout is settled) overlaps no label already
+    placed, no marker or error bar (obstacles: (x, y, y_lo, y_hi) in data coordinates) and
+    stays inside the axes; the first offset if none is free."""
     fig = ax.figure
+    ax.autoscale_view()
+    fig.canvas.draw()  # the constrained layout settles the axes before anything is measured
     pt = fig.dpi / 72.0
+    frame = ax.get_window_extent()
+    blocked = []
+    for x, y, lo, hi in obstacles:
+        px, py = ax.transData.transform((x, y))
+        _, plo = ax.transData.transform((x, lo))
+        _, phi = ax.transData.transform((x, hi))
+        blocked.append((px - 4 * pt, min(py - 4 * pt, plo), px + 4 * pt, max(py + 4 * pt, phi)))
     boxes = []
     for x, y, tag in sorted(labels):
         px, py = ax.transData.transform((x, y))
         w, h = 0.55 * size * len(tag) * pt, 1.2 * size * pt
+        choice = None
         for dx, dy in OFFSETS:
             x0 = px + dx * pt if dx > 0 else px + dx * pt - w
             y0 = py + dy * pt
             box = (x0, y0, x0 + w, y0 + h)
-            if not any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3]
-                       for b in boxes):
+            inside = frame.x0 <= box[0] and box[2] <= frame.x1 and frame.y0 <= box[1] \
+                and box[3] <= frame.y1
+            if inside and not any(_overlap(box, b) for b in boxes + blocked):
+                choice = (dx, dy, box)
                 break
+        if choice is None:
+            dx, dy = OFFSETS[0]
+            x0 = px + dx * pt
+            choice = (dx, dy, (x0, py + dy * pt, x0 + w, py + dy * pt + h))
+        dx, dy, box = choice
         boxes.append(box)
+        far = abs(dx) > 4 or abs(dy) > 11  # a thin leader line back to its point
         ax.annotate(tag, (x, y), fontsize=size, xytext=(dx, dy), textcoords="offset points",
-                    ha="left" if dx > 0 else "right")
+                    ha="left" if dx > 0 else "right", va="bottom",
+                    arrowprops=dict(arrowstyle="-", lw=0.4, color="0.5", shrinkA=0,
+                                    shrinkB=3) if far else None)
 
 
 def fig_speed_vs_error(path, out):
@@ -72,7 +98,7 @@ def fig_speed_vs_error(path, out):
         return save(fig, out)
     handles = {}
     for ax, ratio in zip(axes, ratios):
-        labels = []
+        labels, obstacles = [], []
         sel = ds.where(ds["ratio"] == ratio, drop=True)
         for lever in dict.fromkeys(str(v) for v in sel["lever"].values):
             s = sel.where(sel["lever"] == lever, drop=True)
@@ -84,13 +110,17 @@ def fig_speed_vs_error(path, out):
                         "reference" else 5, mfc=face, capsize=2,
                         label=("reference" if role == "reference" else
                                "default profile" if role == "default" else lever))
+            for t_, e_, s_ in zip(s["wall_seconds"].values, s["relative_error"].values,
+                                  s["relative_error_sem"].values):
+                obstacles.append((float(t_), 100 * float(e_), 100 * float(e_ - s_),
+                                  100 * float(e_ + s_)))
             if role == "lever":
                 for t, e, v in zip(s["wall_seconds"].values, s["relative_error"].values,
                                    s["value"].values):
                     labels.append((float(t), 100 * float(e), point_label(lever, v)))
         ax.axhline(0.0, color="0.6", lw=0.8)
         ax.set_xscale("log")
-        _place_labels(ax, labels)
+        _place_labels(ax, labels, obstacles)
         ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
