@@ -13,6 +13,13 @@ Protocol (as Yade users reach a target porosity, e.g. Yade's triaxial tutorial):
    pressure and the unbalanced-force ratio below ``unbalanced_tol``.
 If the friction has fallen to zero and the porosity is still above target + tolerance, the
 target cannot be reached with this PSD and chamber: stop with an error saying what was reached.
+
+With ``compaction.method = growth`` a stage 0 comes first (``growth_cloud``,
+``Compaction._grow``): the cloud is shrunk into a box of the chamber's shape that holds the
+full-size grains at porosity + ``growth_slack``, and every radius grows by one factor with the
+walls fixed (as Yade's growParticles); steps 1-3 follow from there. The stress then builds in
+every part of a graded (refined) packing at once, where walls closing in let its coarse outer
+shells jam first and arch over the fine core.
 """
 
 import dataclasses
