@@ -180,6 +180,27 @@ def refinement_test(rows, study):
     return out
 
 
+def _run(rows, mode, walls, width, rref, comp, bottom=None):
+    """The seed-0 run of (mode, walls, width, R_ref, compaction, bottom margin), or None."""
+    for r in rows:
+        if (r["mode"], r["walls"], r["width"], r["seed"], r["comp"]) != \
+                (mode, walls, float(width), 0, comp):
+            continue
+        if not ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref):
+            continue
+        if (math.isnan(r["bottom"]) if bottom is None else r["bottom"] == bottom):
+            return r
+    return None
+
+
+def _compared(a, b):
+    """(pressure of a, of b, measure): steady means where both are steady, else their means
+    over the common depth window."""
+    steady = a["steady"] and b["steady"]
+    key = "steady_mean_pressure" if steady else "window_mean_pressure"
+    return a[key], b[key], "steady mean" if steady else "equal-depth window"
+
+
 def protocol_test(rows, study):
     """At each of the study's protocol_widths, per mode and boundary type: the series' run
     against the same run on a packing of the other compaction protocol (same width, R_ref and
@@ -190,24 +211,16 @@ def protocol_test(rows, study):
         rref, comp = series_rref(study, w), series_comp(study, w)
         for mode in study["modes"]:
             for b in study["walls"]:
-                pair = []
-                for c in (comp, other_comp(comp)):
-                    hit = [r for r in rows if (r["mode"], r["walls"], r["width"], r["seed"],
-                                               r["comp"]) == (mode, b, float(w), 0, c)
-                           and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)
-                           and math.isnan(r["bottom"])]
-                    pair.append(hit[0] if hit else None)
-                if None in pair:
+                a = _run(rows, mode, b, w, rref, comp)
+                o = _run(rows, mode, b, w, rref, other_comp(comp))
+                if a is None or o is None:
                     continue
-                a, o = pair
-                steady = a["steady"] and o["steady"]
-                key = "steady_mean_pressure" if steady else "window_mean_pressure"
+                pa, po, measure = _compared(a, o)
                 out.append(dict(mode=mode, walls=b, width=float(w),
                                 rref=math.nan if rref is None else float(rref),
                                 series_comp=comp, other_comp=other_comp(comp),
-                                series_pressure=a[key], other_pressure=o[key],
-                                rel_diff=(o[key] - a[key]) / a[key],
-                                measure="steady mean" if steady else "equal-depth window"))
+                                series_pressure=pa, other_pressure=po,
+                                rel_diff=(po - pa) / pa, measure=measure))
     return out
 
 
@@ -224,23 +237,14 @@ def vertical_test(rows, study):
     out = []
     for mode in v["modes"] if "modes" in v else study["modes"]:
         for b in v["walls"] if "walls" in v else study["walls"]:
-            pair = []
-            for deep in (False, True):
-                hit = [r for r in rows if (r["mode"], r["walls"], r["width"], r["seed"],
-                                           r["comp"]) == (mode, b, w, 0, comp)
-                       and ((rref is None and math.isnan(r["rref"])) or r["rref"] == rref)
-                       and (r["bottom"] == float(v["bottom"]) if deep
-                            else math.isnan(r["bottom"]))]
-                pair.append(hit[0] if hit else None)
-            if None in pair:
+            a = _run(rows, mode, b, w, rref, comp)
+            d = _run(rows, mode, b, w, rref, comp, float(v["bottom"]))
+            if a is None or d is None:
                 continue
-            a, d = pair
-            steady = a["steady"] and d["steady"]
-            key = "steady_mean_pressure" if steady else "window_mean_pressure"
+            pa, pd, measure = _compared(a, d)
             out.append(dict(mode=mode, walls=b, width=w, bottom=float(v["bottom"]),
-                            series_pressure=a[key], deep_pressure=d[key],
-                            rel_diff=(d[key] - a[key]) / a[key],
-                            measure="steady mean" if steady else "equal-depth window"))
+                            series_pressure=pa, deep_pressure=pd, rel_diff=(pd - pa) / pa,
+                            measure=measure))
     return out
 
 
@@ -315,37 +319,48 @@ def refinement_markdown(ds):
     return "\n".join(lines)
 
 
+def _table(ds, dim, columns):
+    """A markdown table with one row per index of dim: columns = (title, value of row i)."""
+    lines = ["| " + " | ".join(c[0] for c in columns) + " |", "|" + "---|" * len(columns)]
+    for i in range(ds.sizes[dim]):
+        lines.append("| " + " | ".join(c[1](i) for c in columns) + " |")
+    return "\n".join(lines)
+
+
+def _mpa(ds, name):
+    return lambda i: f"{float(ds[name].values[i]) / 1e6:.2f}"
+
+
+def _text(ds, name, fmt="{}"):
+    return lambda i: fmt.format(ds[name].values[i])
+
+
 def protocol_markdown(ds):
     """The protocol test as a markdown table (README)."""
     if "proto_mode" not in ds:
         return ""
-    lines = ["| width [D_root] | mode | walls | series (compaction) [MPa] | other compaction "
-             "[MPa] | other / series - 1 | measure |", "|---|---|---|---|---|---|---|"]
-    for i in range(ds.sizes["proto"]):
-        lines.append(
-            f"| {float(ds.proto_width[i]):g} | {ds.proto_mode.values[i]} | "
-            f"{ds.proto_walls.values[i]} | {float(ds.proto_series_pressure[i]) / 1e6:.2f} "
-            f"({ds.proto_series_comp.values[i]}) | "
-            f"{float(ds.proto_other_pressure[i]) / 1e6:.2f} ({ds.proto_other_comp.values[i]}) | "
-            f"{100 * float(ds.proto_rel_diff[i]):+.1f} % | {ds.proto_measure.values[i]} |")
-    return "\n".join(lines)
+    return _table(ds, "proto", [
+        ("width [D_root]", _text(ds, "proto_width", "{:g}")), ("mode", _text(ds, "proto_mode")),
+        ("walls", _text(ds, "proto_walls")),
+        ("series [MPa]", _mpa(ds, "proto_series_pressure")),
+        ("series compaction", _text(ds, "proto_series_comp")),
+        ("other [MPa]", _mpa(ds, "proto_other_pressure")),
+        ("other compaction", _text(ds, "proto_other_comp")),
+        ("other / series - 1", lambda i: f"{100 * float(ds.proto_rel_diff[i]):+.1f} %"),
+        ("measure", _text(ds, "proto_measure"))])
 
 
 def vertical_markdown(ds):
     """The vertical test as a markdown table (README)."""
     if "vert_mode" not in ds:
         return ""
-    lines = ["| width [D_root] | mode | walls | series slab [MPa] | soil below the tip +"
-             " | deeper slab [MPa] | deeper / series - 1 | measure |",
-             "|---|---|---|---|---|---|---|---|"]
-    for i in range(ds.sizes["vert"]):
-        lines.append(
-            f"| {float(ds.vert_width[i]):g} | {ds.vert_mode.values[i]} | "
-            f"{ds.vert_walls.values[i]} | {float(ds.vert_series_pressure[i]) / 1e6:.2f} | "
-            f"bottom margin {float(ds.vert_bottom[i]):g} | "
-            f"{float(ds.vert_deep_pressure[i]) / 1e6:.2f} | "
-            f"{100 * float(ds.vert_rel_diff[i]):+.1f} % | {ds.vert_measure.values[i]} |")
-    return "\n".join(lines)
+    return _table(ds, "vert", [
+        ("width [D_root]", _text(ds, "vert_width", "{:g}")), ("mode", _text(ds, "vert_mode")),
+        ("walls", _text(ds, "vert_walls")), ("series slab [MPa]", _mpa(ds, "vert_series_pressure")),
+        ("bottom margin of the deeper slab", _text(ds, "vert_bottom", "{:g}")),
+        ("deeper slab [MPa]", _mpa(ds, "vert_deep_pressure")),
+        ("deeper / series - 1", lambda i: f"{100 * float(ds.vert_rel_diff[i]):+.1f} %"),
+        ("measure", _text(ds, "vert_measure"))])
 
 
 def series_markdown(ds):
