@@ -91,9 +91,9 @@ chamber_study:
       compaction: growth
       # the same runs on wall-servo packings at these widths (the protocol's share)
       protocol_widths: [2, 3, 5]
-      # the base's share: at 10 D_root the same growth runs with 3 D_root of soil left below
-      # the tip at the end of the travel instead of penetration.max_travel's 0.75
-      vertical_test: {width: 10, bottom: 3, modes: [growth]}
+      # the base's share: at 10 and 20 D_root the same growth runs with 3 D_root of soil
+      # left below the tip at the end of the travel instead of penetration.max_travel's 0.75
+      vertical_test: {widths: [10, 20], bottom: 3, modes: [growth]}
       # the refinement error: R_ref against the unrefined packing at one width (growth,
       # both walls, wall-servo packings), the unrefined packings' seeds for the spread
       refinement_test: {width: 5, rref: [1, 1.5], seeds: [0, 1]}

@@ -192,7 +192,7 @@ def test_vertical_test_runs_a_deeper_slab_of_the_same_width():
     from rootsweep.scenes.sample import BELOW_SLACK
     study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[10], seeds=[0], refine_from=5,
                  rref=1, compaction="growth",
-                 vertical_test=dict(width=10, bottom=3, walls=["fixed"], modes=["growth"]))
+                 vertical_test=dict(widths=[10], bottom=3, walls=["fixed"], modes=["growth"]))
     rows = plan.study_runs(study, ["growth", "push"], ["fixed", "lateral_servo"])
     deep = [r for r in rows if r["role"] == "vertical"]
     assert len(rows) == 5 and len(deep) == 1

@@ -102,7 +102,7 @@ def study_runs(study, modes, walls):
     width, compacted by the wall servo; its ``growth_rref`` entries by radius growth) and the
     protocol test (role "protocol": at each of ``protocol_widths`` the series' runs on
     packings of the other compaction protocol) and the vertical test (role "vertical": at
-    ``vertical_test.width`` the series' runs in a slab with ``bottom`` of soil left below
+    each of ``vertical_test.widths`` the series' runs in a slab with ``bottom`` of soil left below
     the tip instead of the penetration section's margin). A run in more than one keeps its
     first role; refused runs (``refusal``) are left out."""
     rows, seen = [], set()
@@ -139,11 +139,11 @@ def study_runs(study, modes, walls):
                     other_comp(series_comp(study, w)))
     v = study.get("vertical_test")
     if v:
-        w = v["width"]
-        for m in v.get("modes", modes):
-            for b in v.get("walls", walls):
-                add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
-                    v["bottom"])
+        for w in v["widths"]:
+            for m in v.get("modes", modes):
+                for b in v.get("walls", walls):
+                    add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
+                        v["bottom"])
     return rows
 
 

@@ -113,13 +113,13 @@ properties:
             vertical_test:
               type: object
               additionalProperties: false
-              description: "the series' runs at one width in a slab with `bottom` (in the unit) of soil left below the tip at the end of the travel instead of penetration.max_travel's bottom margin"
+              description: "the series' runs at these widths in a slab with `bottom` (in the unit) of soil left below the tip at the end of the travel instead of penetration.max_travel's bottom margin"
               properties:
-                width: {type: number, exclusiveMinimum: 1}
+                widths: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1}}
                 bottom: {type: number, exclusiveMinimum: 0, maximum: 100}
                 walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
                 modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
-              required: [width, bottom]
+              required: [widths, bottom]
             refused:
               type: array
               description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"

@@ -225,26 +225,26 @@ def protocol_test(rows, study):
 
 
 def vertical_test(rows, study):
-    """At vertical_test.width, per mode and boundary type: the series' run against the run
-    in the slab with more soil below the tip (vertical_test.bottom), both by their means over
-    the same depth window (the last SteadyRule.min_travel of the planned travel) and by their
-    steady means where both are steady; rel_diff = (deep - series) / series."""
+    """At each of vertical_test.widths, per mode and boundary type: the series' run against
+    the run in the slab with more soil below the tip (vertical_test.bottom), by their steady
+    means where both are steady, else by their means over the same depth window (the last
+    SteadyRule.min_travel of the planned travel); rel_diff = (deep - series) / series."""
     v = study.get("vertical_test")
     if not v:
         return []
-    w = float(v["width"])
-    rref, comp = series_rref(study, w), series_comp(study, w)
     out = []
-    for mode in v["modes"] if "modes" in v else study["modes"]:
-        for b in v["walls"] if "walls" in v else study["walls"]:
-            a = _run(rows, mode, b, w, rref, comp)
-            d = _run(rows, mode, b, w, rref, comp, float(v["bottom"]))
-            if a is None or d is None:
-                continue
-            pa, pd, measure = _compared(a, d)
-            out.append(dict(mode=mode, walls=b, width=w, bottom=float(v["bottom"]),
-                            series_pressure=pa, deep_pressure=pd, rel_diff=(pd - pa) / pa,
-                            measure=measure))
+    for w in (float(x) for x in v["widths"]):
+        rref, comp = series_rref(study, w), series_comp(study, w)
+        for mode in v["modes"] if "modes" in v else study["modes"]:
+            for b in v["walls"] if "walls" in v else study["walls"]:
+                a = _run(rows, mode, b, w, rref, comp)
+                d = _run(rows, mode, b, w, rref, comp, float(v["bottom"]))
+                if a is None or d is None:
+                    continue
+                pa, pd, measure = _compared(a, d)
+                out.append(dict(mode=mode, walls=b, width=w, bottom=float(v["bottom"]),
+                                series_pressure=pa, deep_pressure=pd,
+                                rel_diff=(pd - pa) / pa, measure=measure))
     return out
 
 
