@@ -175,8 +175,10 @@ def growth_cloud(smp):
     f = new_sides / sides
     scale0 = float(f.min())
     if scale0 >= 1.0:
-        raise ConfigError("sample.compaction.method = 'growth': the loose cloud is already "
-                          "denser than the growth box; lower compaction.growth_slack")
+        raise ConfigError(f"sample.compaction.method = 'growth': the loose cloud is already "
+                          f"denser than the growth box (scale {scale0:.3f} >= 1); lower "
+                          f"sample.compaction.growth_slack = {c['growth_slack']} (allowed "
+                          f"(0, 0.2])")
     pos = pos * f
     if intr is not None:
         z = 0.5 * (new_sides[2] - h) + tip_height(smp)
