@@ -103,6 +103,19 @@ chamber_study:
       refused:
         - {walls: fixed, width: 2, why: "overlap > penetration.max_overlap (0.75) at 78 MPa (growth, tip 1.77 D_root above the base): the rigid box cannot hold the intruder's volume (measured on the wall-servo packing)"}
         - {walls: fixed, width: 3, why: "overlap > penetration.max_overlap (0.75) at 62 MPa (growth, tip 1.24 D_root above the base): the rigid box cannot hold the intruder's volume (measured on the wall-servo packing)"}
+    - ratio: 0.1
+      unit: d50           # widths, tip_depth and rref in D50
+      tip_depth: 5
+      # 10 and 20 D50 unrefined, 40 and the paper's 136 D50 refined with R_ref = 5 D50
+      # (R_ref >= D_root / 2 + 2 D50 always), every packing compacted by radius growth
+      widths: [10, 20, 40, 136]
+      seeds: [0]
+      refine_from: 40
+      rref: 5
+      compaction: growth
+      # the refinement error at 20 D50: R_ref = 5 D50 against two unrefined packings, all
+      # compacted by growth (the series' protocol)
+      refinement_test: {width: 20, rref: [5], seeds: [0, 1], compaction: growth}
 analysis:
   force_ratios: [0.03, 6.8]
   # Fig. 5a and the report draw on the stored chamber study (`snakemake -j2 chamber_study`)

@@ -296,3 +296,27 @@ def test_chamber_files_to_fig5_end_to_end(tmp_path):
     assert store.read(tmp_path / "sweep2.h5").attrs["chamber_source"].endswith("chamber2.h5")
     png, _ = plots.fig5_sensitivity(tmp_path / "sweep2.h5", tmp_path / "f5b.png")
     assert png.stat().st_size > 5000
+
+
+def test_refinement_test_compaction_sets_the_baseline_and_the_refined_packings():
+    """refinement_test.compaction = growth: the unrefined seeds and every R_ref of the test
+    are growth packings (named _comp~growth), and the analysis compares them with each other,
+    not with a wall-servo run of the same width."""
+    from rootsweep import plan
+    from rootsweep.analysis.chamber import refinement_test
+    study = dict(ratio=0.1, unit="d50", tip_depth=5, widths=[10], seeds=[0],
+                 compaction="growth", walls=["fixed"],
+                 refinement_test=dict(width=20, rref=[5], seeds=[0, 1], compaction="growth"))
+    rows = [r for r in plan.study_runs(study, ["growth"], ["fixed"]) if r["role"] == "refinement"]
+    assert len(rows) == 3 and all(r["comp"] == "growth" for r in rows)
+    assert all("_comp~growth_seed~" in r["path"] for r in rows)
+    runs = [dict(_row("fixed", 20, p, rref=rr, seed=k), comp="growth")
+            for p, rr, k in [(1.0e6, math.nan, 0), (1.2e6, math.nan, 1), (1.05e6, 5.0, 0)]]
+    # a wall-servo run of the same width must not enter the baseline
+    runs.append(dict(_row("fixed", 20, 9.0e6, seed=0), comp="walls"))
+    out = refinement_test(runs, study)
+    base = [o for o in out if math.isnan(o["rref"])][0]
+    assert base["seeds"] == 2 and base["comp"] == "growth"
+    assert base["pressure"] == pytest.approx(1.1e6)
+    ref = [o for o in out if o["rref"] == 5.0][0]
+    assert ref["error"] == pytest.approx(-0.05 / 1.1)

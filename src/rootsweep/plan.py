@@ -99,7 +99,8 @@ def study_runs(study, modes, walls):
     """Every run of one study, as dicts (mode, walls, width, rref, seed, role, path): the
     width series (role "series": every mode and boundary, each seed) and the refinement test
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
-    width, compacted by the wall servo; its ``growth_rref`` entries by radius growth) and the
+    width, compacted by ``refinement_test.compaction`` (default: the wall servo); its
+    ``growth_rref`` entries by radius growth) and the
     protocol test (role "protocol": at each of ``protocol_widths`` the series' runs on
     packings of the other compaction protocol) and the vertical test (role "vertical": at
     each of ``vertical_test.widths`` the series' runs in a slab with ``bottom`` of soil left below
@@ -125,11 +126,12 @@ def study_runs(study, modes, walls):
                     add("series", m, b, w, series_rref(study, w), seed, series_comp(study, w))
     t = study.get("refinement_test")
     if t:
+        base = t.get("compaction", "walls")
         for b in walls:
             for k in t["seeds"]:
-                add("refinement", "growth", b, t["width"], None, k)
+                add("refinement", "growth", b, t["width"], None, k, base)
             for r in t["rref"]:
-                add("refinement", "growth", b, t["width"], r, 0)
+                add("refinement", "growth", b, t["width"], r, 0, base)
             for r in t.get("growth_rref", []) or []:
                 add("refinement", "growth", b, t["width"], r, 0, "growth")
     for w in study.get("protocol_widths", []) or []:

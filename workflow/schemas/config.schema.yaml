@@ -140,6 +140,7 @@ properties:
                 rref: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
                 growth_rref: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "R_ref values also compacted by radius growth (the two protocols compared at one width)"}
                 seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+                compaction: {type: string, enum: [walls, growth], default: walls, description: "the compaction of the test's unrefined seeds and its rref packings"}
               required: [width, rref, seeds]
           required: [ratio, unit, tip_depth, widths]
     required: [walls, modes, refinement, studies]

@@ -144,12 +144,13 @@ def refinement_test(rows, study):
     if not t:
         return []
     out = []
+    basecomp = t.get("compaction", "walls")
     for b in study["walls"]:
         rows_b = [r for r in rows if math.isnan(r["bottom"])]
         base = [r for r in rows_b if r["mode"] == "growth" and r["walls"] == b
                 and r["width"] == t["width"] and math.isnan(r["rref"])
-                and r["seed"] in t["seeds"] and r["comp"] == "walls"]
-        wanted = [(float(rr), "walls") for rr in t["rref"]] + \
+                and r["seed"] in t["seeds"] and r["comp"] == basecomp]
+        wanted = [(float(rr), basecomp) for rr in t["rref"]] + \
             [(float(rr), "growth") for rr in t.get("growth_rref", []) or []]
         refs = {(rr, comp): [r for r in rows_b if r["mode"] == "growth" and r["walls"] == b
                              and r["width"] == t["width"] and r["rref"] == rr
@@ -165,7 +166,7 @@ def refinement_test(rows, study):
         grains = float(np.mean([r["grains"] for r in base])) if base else math.nan
         cost = float(np.mean([r["wall_seconds"] + r["compaction_seconds"] for r in base])) \
             if base else math.nan
-        out.append(dict(walls=b, rref=math.nan, comp="walls", grains=grains, seconds=cost,
+        out.append(dict(walls=b, rref=math.nan, comp=basecomp, grains=grains, seconds=cost,
                         pressure=mean, error=0.0, spread=spread, inside=True,
                         seeds=len(base), measure=measure))
         for (rr, comp), hit in refs.items():
@@ -298,11 +299,16 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
     return ds
 
 
+def _unit(ds):
+    """The study's length unit as a label (D_root or D50)."""
+    return {"root": "D_root", "d50": "D50"}[ds.attrs.get("unit", "root")]
+
+
 def refinement_markdown(ds):
     """The refinement test as a markdown table (benchmarks/README.md)."""
     if "ref_walls" not in ds:
         return ""
-    lines = ["| walls | R_ref [D_root] | compaction | grains | wall time (compaction + run) "
+    lines = [f"| walls | R_ref [{_unit(ds)}] | compaction | grains | wall time (compaction + run) "
              "[s] | pressure [MPa] (measure) | error vs unrefined | seed spread |",
              "|---|---|---|---|---|---|---|---|"]
     comps = ds["ref_comp"].values if "ref_comp" in ds else ["walls"] * ds.sizes["ref"]
@@ -340,7 +346,7 @@ def protocol_markdown(ds):
     if "proto_mode" not in ds:
         return ""
     return _table(ds, "proto", [
-        ("width [D_root]", _text(ds, "proto_width", "{:g}")), ("mode", _text(ds, "proto_mode")),
+        (f"width [{_unit(ds)}]", _text(ds, "proto_width", "{:g}")), ("mode", _text(ds, "proto_mode")),
         ("walls", _text(ds, "proto_walls")),
         ("series [MPa]", _mpa(ds, "proto_series_pressure")),
         ("series compaction", _text(ds, "proto_series_comp")),
@@ -355,7 +361,7 @@ def vertical_markdown(ds):
     if "vert_mode" not in ds:
         return ""
     return _table(ds, "vert", [
-        ("width [D_root]", _text(ds, "vert_width", "{:g}")), ("mode", _text(ds, "vert_mode")),
+        (f"width [{_unit(ds)}]", _text(ds, "vert_width", "{:g}")), ("mode", _text(ds, "vert_mode")),
         ("walls", _text(ds, "vert_walls")), ("series slab [MPa]", _mpa(ds, "vert_series_pressure")),
         ("bottom margin of the deeper slab", _text(ds, "vert_bottom", "{:g}")),
         ("deeper slab [MPa]", _mpa(ds, "vert_deep_pressure")),

@@ -158,6 +158,7 @@ def fig_chamber_curves(ds, out):
     modes = [m for m in ("growth", "push") if m in set(ds["mode"].values.tolist())]
     fig, axes = new_figure(len(widths), len(modes), width=2.7, height=2.4)
     walls = [b for b in WALL_STYLE if b in set(ds["walls"].values.tolist())]
+    unit = "D_root" if ds.attrs.get("unit", "root") == "root" else "D50"
     for j, mode in enumerate(modes):
         for i, w in enumerate(widths):
             ax = axes[j * len(widths) + i]
@@ -166,18 +167,16 @@ def fig_chamber_curves(ds, out):
                     if float(ds["width"].values[k]) != w:
                         continue
                     with xr.open_dataset(str(ds["path"].values[k]), engine=store.ENGINE) as r:
-                        depth = r["depth"].values / float(ds["D_root"].values[k])
+                        depth = r["depth"].values / float(ds[unit].values[k])
                         p = r["pressure"].values / 1e6
                     steady = bool(ds["steady"].values[k])
                     ax.plot(depth, p, WALL_STYLE[b]["ls"], color=COLOURS[mode], lw=0.9,
                             label=f"{b} ({'steady' if steady else 'not steady'})")
-                    lo = float(ds["window_start"].values[k]) / float(ds["D_root"].values[k])
-                    hi = float(ds["window_end"].values[k]) / float(ds["D_root"].values[k])
+                    lo = float(ds["window_start"].values[k]) / float(ds[unit].values[k])
+                    hi = float(ds["window_end"].values[k]) / float(ds[unit].values[k])
                     ax.axvspan(lo, hi, color="0.93", zorder=0)
-            ax.set_title(f"{mode}, {w:g} "
-                         f"{'D_root' if ds.attrs.get('unit', 'root') == 'root' else 'D50'}",
-                         fontsize=8)
-            ax.set_xlabel("travel / D_root", fontsize=8)
+            ax.set_title(f"{mode}, {w:g} {unit}", fontsize=8)
+            ax.set_xlabel(f"travel / {unit}", fontsize=8)
             if i == 0:
                 ax.set_ylabel("pressure [MPa]", fontsize=8)
             ax.tick_params(labelsize=7)
