@@ -320,3 +320,31 @@ def test_refinement_test_compaction_sets_the_baseline_and_the_refined_packings()
     assert base["pressure"] == pytest.approx(1.1e6)
     ref = [o for o in out if o["rref"] == 5.0][0]
     assert ref["error"] == pytest.approx(-0.05 / 1.1)
+
+
+def test_vertical_test_entries_and_bottom_lists_plan_one_slab_each():
+    """vertical_test as a list of entries with a list of bottom margins: each (width, margin)
+    once (a repeated one is planned once), named bot~<margin>, and the analysis pairs every
+    deeper slab with the series' run of its width."""
+    from rootsweep import plan
+    from rootsweep.analysis.chamber import vertical_test
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[10, 20], seeds=[0],
+                 refine_from=5, rref=1, compaction="growth", modes=["growth"],
+                 walls=["fixed"],
+                 vertical_test=[dict(widths=[10, 20], bottom=3),
+                                dict(widths=[20], bottom=[3, 6, 10])])
+    assert plan.vertical_cases(study, ["growth"], ["fixed"]) == [
+        (10.0, 3.0, ["growth"], ["fixed"]), (20.0, 3.0, ["growth"], ["fixed"]),
+        (20.0, 6.0, ["growth"], ["fixed"]), (20.0, 10.0, ["growth"], ["fixed"])]
+    rows = plan.study_runs(study, ["growth"], ["fixed"])
+    deep = sorted(r["path"] for r in rows if r["role"] == "vertical")
+    assert len(deep) == 4 and len(set(deep)) == 4
+    assert sum("_bot~10_wroot~20_" in p for p in deep) == 1
+    runs = [dict(_row("fixed", w, p, steady=False, window=p, rref=1), comp="growth",
+                 bottom=b, max_overlap=0.4)
+            for w, b, p in [(20, math.nan, 20e6), (20, 6.0, 16e6), (20, 10.0, 15e6),
+                            (10, math.nan, 30e6)]]
+    out = {(o["width"], o["bottom"]): o for o in vertical_test(runs, study)}
+    assert set(out) == {(20.0, 6.0), (20.0, 10.0)}  # no deeper run at 10 or at 20 / 3
+    assert out[(20.0, 10.0)]["rel_diff"] == pytest.approx(-0.25)
+    assert out[(20.0, 6.0)]["deep_max_overlap"] == 0.4

@@ -139,14 +139,29 @@ def study_runs(study, modes, walls):
             for b in walls:
                 add("protocol", m, b, w, series_rref(study, w), 0,
                     other_comp(series_comp(study, w)))
-    v = study.get("vertical_test")
-    if v:
-        for w in v["widths"]:
-            for m in v.get("modes", modes):
-                for b in v.get("walls", walls):
-                    add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
-                        v["bottom"])
+    for w, bottom, vmodes, vwalls in vertical_cases(study, modes, walls):
+        for m in vmodes:
+            for b in vwalls:
+                add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
+                    bottom)
     return rows
+
+
+def vertical_cases(study, modes, walls):
+    """The vertical test's slabs as (width, bottom margin, modes, walls): ``vertical_test``
+    is one entry or a list of entries {widths, bottom (one margin or a list), modes, walls},
+    each width with each margin (the modes and walls default to the study's)."""
+    v = study.get("vertical_test") or []
+    out = []
+    for e in [v] if isinstance(v, dict) else v:
+        bottoms = e["bottom"] if isinstance(e["bottom"], (list, tuple)) else [e["bottom"]]
+        for w in e["widths"]:
+            for bottom in bottoms:
+                case = (float(w), float(bottom), list(e.get("modes", modes)),
+                        list(e.get("walls", walls)))
+                if case not in out:
+                    out.append(case)
+    return out
 
 
 def study_sample(sample, max_travel, refinement, ratio, unit, top, width, rref, seed,

@@ -67,6 +67,7 @@ rule chamber_analysis:
         analysis="results/chamber/analysis_ratio~{ratio}.h5",
         figure="results/chamber/fig5_chamber_ratio~{ratio}.png",
         curves="results/chamber/fig_chamber_curves_ratio~{ratio}.png",
+        depth="results/chamber/fig_chamber_depth_ratio~{ratio}.png",
     log:
         "results/chamber/logs/analysis_ratio~{ratio}.log",
     params:

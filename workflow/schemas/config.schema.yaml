@@ -5,6 +5,19 @@ description: >
   are checked by it as the Snakefile loads; this schema checks the workflow's keys.
 type: object
 additionalProperties: false
+$defs:
+  vertical_entry:
+    type: object
+    additionalProperties: false
+    properties:
+      widths: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1}}
+      bottom:
+        oneOf:
+          - {type: number, exclusiveMinimum: 0, maximum: 100}
+          - {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0, maximum: 100}}
+      walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
+      modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
+    required: [widths, bottom]
 properties:
   threads: {type: integer, minimum: 1, maximum: 256, description: "threads of every simulation job (NUMBA_NUM_THREADS)"}
   sample: {type: object, description: "base sample section (D_chamber and intruder are set per packing)"}
@@ -111,15 +124,10 @@ properties:
             compaction: {type: string, enum: [walls, growth], description: "compaction of every packing of the width series (sample.compaction.method; default walls)"}
             protocol_widths: {type: array, items: {type: number, exclusiveMinimum: 1}, description: "widths at which the series' runs are repeated on packings of the other compaction protocol"}
             vertical_test:
-              type: object
-              additionalProperties: false
-              description: "the series' runs at these widths in a slab with `bottom` (in the unit) of soil left below the tip at the end of the travel instead of penetration.max_travel's bottom margin"
-              properties:
-                widths: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1}}
-                bottom: {type: number, exclusiveMinimum: 0, maximum: 100}
-                walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
-                modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
-              required: [widths, bottom]
+              description: "the series' runs at these widths in slabs with `bottom` (in the unit; one margin or a list) of soil left below the tip at the end of the travel instead of penetration.max_travel's bottom margin; one entry or a list of entries"
+              oneOf:
+                - {$ref: "#/$defs/vertical_entry"}
+                - {type: array, minItems: 1, items: {$ref: "#/$defs/vertical_entry"}}
             refused:
               type: array
               description: "cases that cannot finish, with the measured reason (left out of the plan, listed in the analysis)"

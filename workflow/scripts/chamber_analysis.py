@@ -8,13 +8,15 @@ with logged(sm) as log:
                                             refinement_markdown, series_markdown,
                                             vertical_markdown)
     from rootsweep.analysis.steady_state import SteadyRule
-    from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves
+    from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, fig_chamber_depth
 
     ds = chamber_dataset(as_list(named(sm.input, "runs")), dict(sm.params.study),
                          SteadyRule.from_config(dict(named(sm.params, "steady", {}) or {})))
     store.write(ds, sm.output.analysis)
     fig_chamber(ds, sm.output.figure)
     fig_chamber_curves(ds, sm.output.curves)
+    if named(sm.output, "depth", None):
+        fig_chamber_depth(ds, sm.output.depth)
     log.info("wrote %s: %d runs, %d steady; converged width %s",
              sm.output.analysis, ds.sizes["run"], int(ds["steady"].sum()),
              {k: v for k, v in ds.attrs.items() if k.startswith("converged_width")})

@@ -28,7 +28,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
-from ..plan import other_comp, series_comp, series_rref
+from ..plan import other_comp, series_comp, series_rref, vertical_cases
 from ..workflow import name_values
 from .runs import run_result, window_mean
 from .steady_state import SteadyRule
@@ -70,7 +70,10 @@ def run_row(path, rule):
         travel_D_root=float(r["travel_D_root"]), max_overlap=float(r["max_overlap"]),
         wall_seconds=float(r.get("wall_seconds", math.nan)),
         compaction_seconds=float(pack.get("wall_seconds", math.nan)),
-        porosity=float(pack.get("porosity", math.nan)))
+        porosity=float(pack.get("porosity", math.nan)),
+        # soil left below the tip at the end of the planned travel, in the study's unit
+        below_end=(float(r.get("tip_start_gap", math.nan)) - planned)
+        / (d_root if unit == "root" else d50))
 
 
 def _rel_diff(a, sa, b, sb):
@@ -226,26 +229,27 @@ def protocol_test(rows, study):
 
 
 def vertical_test(rows, study):
-    """At each of vertical_test.widths, per mode and boundary type: the series' run against
-    the run in the slab with more soil below the tip (vertical_test.bottom), by their steady
-    means where both are steady, else by their means over the same depth window (the last
-    SteadyRule.min_travel of the planned travel); rel_diff = (deep - series) / series."""
-    v = study.get("vertical_test")
-    if not v:
-        return []
+    """For each slab of the vertical test (``plan.vertical_cases``: widths, bottom margins),
+    per mode and boundary type: the series' run against the run in the slab with more soil
+    below the tip, by their steady means where both are steady, else by their means over
+    the same depth window (the last SteadyRule.min_travel of the planned travel);
+    rel_diff = (deep - series) / series."""
     out = []
-    for w in (float(x) for x in v["widths"]):
+    for w, bottom, modes, walls in vertical_cases(study, study.get("modes", ["growth"]),
+                                                  study.get("walls", [])):
         rref, comp = series_rref(study, w), series_comp(study, w)
-        for mode in v["modes"] if "modes" in v else study["modes"]:
-            for b in v["walls"] if "walls" in v else study["walls"]:
+        for mode in modes:
+            for b in walls:
                 a = _run(rows, mode, b, w, rref, comp)
-                d = _run(rows, mode, b, w, rref, comp, float(v["bottom"]))
+                d = _run(rows, mode, b, w, rref, comp, bottom)
                 if a is None or d is None:
                     continue
                 pa, pd, measure = _compared(a, d)
-                out.append(dict(mode=mode, walls=b, width=w, bottom=float(v["bottom"]),
+                out.append(dict(mode=mode, walls=b, width=w, bottom=bottom,
                                 series_pressure=pa, deep_pressure=pd,
-                                rel_diff=(pd - pa) / pa, measure=measure))
+                                rel_diff=(pd - pa) / pa, measure=measure,
+                                series_steady=bool(a["steady"]), deep_steady=bool(d["steady"]),
+                                deep_max_overlap=float(d.get("max_overlap", math.nan))))
     return out
 
 
@@ -366,7 +370,17 @@ def vertical_markdown(ds):
         ("bottom margin of the deeper slab", _text(ds, "vert_bottom", "{:g}")),
         ("deeper slab [MPa]", _mpa(ds, "vert_deep_pressure")),
         ("deeper / series - 1", lambda i: f"{100 * float(ds.vert_rel_diff[i]):+.1f} %"),
+        ("steady (series, deeper)", lambda i: _steady_pair(ds, i)),
+        ("largest overlap, deeper [R]", _text(ds, "vert_deep_max_overlap", "{:.2f}")),
         ("measure", _text(ds, "vert_measure"))])
+
+
+def _steady_pair(ds, i):
+    if "vert_series_steady" not in ds:
+        return "-"
+    word = {True: "yes", False: "no"}
+    return (f"{word[bool(ds.vert_series_steady[i])]}, "
+            f"{word[bool(ds.vert_deep_steady[i])]}")
 
 
 def series_markdown(ds):

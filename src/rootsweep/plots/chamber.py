@@ -182,3 +182,51 @@ def fig_chamber_curves(ds, out):
             ax.tick_params(labelsize=7)
             ax.legend(fontsize=6, frameon=False)
     return save(fig, out)
+
+
+def fig_chamber_depth(ds, out):
+    """The vertical test: pressure against the soil left below the tip at the end of the
+    travel, one panel per width with deeper slabs (series slab and deeper ones, seed 0,
+    the study's refinement and compaction), both boundary types; filled markers steady
+    means, open ones means over the equal-depth window. None when there is no vertical test."""
+    if "below_end" not in ds or "vert_width" not in ds:
+        fig, axes = new_figure(1, 1, width=3.4, height=2.8)
+        note(axes[0], "no vertical test in this study")
+        return save(fig, out)
+    unit = "D_root" if ds.attrs.get("unit", "root") == "root" else "D50"
+    widths = sorted(set(float(w) for w in ds["vert_width"].values))
+    modes = [m for m in ("growth", "push") if m in set(ds["vert_mode"].values.tolist())]
+    fig, axes = new_figure(len(widths), 1, width=3.4, height=2.8)
+    for ax, w in zip(axes, widths):
+        for mode in modes:
+            for b in WALL_STYLE:
+                series = [k for k in _series(ds, mode, b) if float(ds["width"].values[k]) == w]
+                if not series:
+                    continue
+                deep = [k for k in range(ds.sizes["run"])
+                        if float(ds["width"].values[k]) == w and str(ds["mode"].values[k]) == mode
+                        and str(ds["walls"].values[k]) == b and int(ds["seed"].values[k]) == 0
+                        and not math.isnan(float(ds["bottom"].values[k]))
+                        and float(ds["rref"].values[k]) == float(ds["rref"].values[series[0]])
+                        and str(ds["comp"].values[k]) == str(ds["comp"].values[series[0]])]
+                ks = sorted(series + deep, key=lambda k: float(ds["below_end"].values[k]))
+                x = [float(ds["below_end"].values[k]) for k in ks]
+                y = [float(ds["window_mean_pressure"].values[k]) / 1e6 for k in ks]
+                st = WALL_STYLE[b]
+                ax.plot(x, y, st["ls"], color=COLOURS[mode], lw=0.9,
+                        label=f"{mode}, {st['label']}")
+                for k, xi, yi in zip(ks, x, y):
+                    steady = bool(ds["steady"].values[k])
+                    ax.plot([xi], [yi], st["marker"], color=COLOURS[mode], ms=5,
+                            mfc=COLOURS[mode] if steady else "white")
+        ax.set_title(f"$D_{{chamber}}$ = {w:g} {unit}", fontsize=9)
+        ax.set_xlabel(f"soil below the tip at the end of the travel [{unit}]", fontsize=8)
+        ax.set_ylabel("pressure over the equal-depth window [MPa]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    from matplotlib.lines import Line2D
+    handles, labels = axes[0].get_legend_handles_labels()
+    handles += [Line2D([], [], ls="", marker="o", color="0.3"),
+                Line2D([], [], ls="", marker="o", color="0.3", mfc="white")]
+    labels += ["steady run", "not steady"]
+    fig.legend(handles, labels, loc="outside lower center", ncols=2, fontsize=7, frameon=False)
+    return save(fig, out)
