@@ -18,7 +18,7 @@ D50 = 1e-3
 
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
-              n_time=120, seed=0, ramp=0.0, run_seed=0):
+              n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None):
     """A run file as ``rootsweep penetrate`` writes it (raw series only).
 
     The force (growth: tip; push: tip + shaft) rises over the first quarter of the records,
@@ -26,7 +26,9 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     the m = 3/4 n_time plateau records: the steady test (MSER start at the plateau) gives
     exactly mean ``force`` and blocking SEM ``sem_force``. The travel is 3 x the steady
     test's minimum window (1 D_root, or 10 D50 below D_root/D50 = 1), so the run is steady;
-    ``ramp`` > 0 adds a linear rise of that fraction over the plateau (an unsteady run)."""
+    ``ramp`` > 0 adds a linear rise of that fraction over the plateau (an unsteady run);
+    ``below_end`` [m]: the soil left below the tip at the end of the travel (tip_start_gap =
+    travel + below_end; default one D_root)."""
     rng = np.random.default_rng(seed)
     d_root = ratio * D50
     area = math.pi * d_root ** 2 / 4
@@ -77,7 +79,8 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         seed=int(run_seed), stop_reason="steady", max_travel=float(depth[-1]),
         particle_steps_per_s=particles * steps / wall_seconds, inertial_number=1e-3,
         dt=1e-8, walls="fixed", chain_spacing=0.25, packing="synthetic.h5",
-        records=n_time)
+        records=n_time,
+        tip_start_gap=float(depth[-1]) + (d_root if below_end is None else float(below_end)))
     return store.write(ds, path)
 
 

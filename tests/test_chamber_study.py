@@ -1,6 +1,7 @@
 """The chamber study's bookkeeping: exact key~value names, the convergence verdict and the
 refinement test (synthetic rows with known answers)."""
 import math
+import numpy as np
 
 import pytest
 from hypothesis import given, strategies as st
@@ -258,21 +259,34 @@ def test_chamber_files_to_fig5_end_to_end(tmp_path):
     from rootsweep import plan, plots, store
     from rootsweep.analysis import summary
     from rootsweep.analysis.chamber import chamber_dataset
-    from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, from_sweep
+    from rootsweep.plots._common import LAST, layout_problems
+    from rootsweep.plots.chamber import (fig_chamber, fig_chamber_curves, fig_chamber_depth,
+                                         from_sweep)
     study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5], seeds=[0],
                  walls=["fixed", "lateral_servo"], modes=["growth"],
-                 refused=[dict(walls="fixed", width=2, why="overlap")])
+                 refused=[dict(walls="fixed", width=2, why="overlap")],
+                 vertical_test=dict(widths=[5], bottom=[3]))
     area = math.pi * 6.8e-3 ** 2 / 4
     force = {("lateral_servo", 2): 2.2e6 * area, ("lateral_servo", 5): 9.8e6 * area,
              ("fixed", 5): 10.4e6 * area}
-    paths = []
+    paths, deep = [], []
     for r in plan.study_runs(study, study["modes"], study["walls"]):
         p = tmp_path / r["path"]
         p.parent.mkdir(parents=True, exist_ok=True)
-        f = force[(r["walls"], r["width"])]
-        write_run(p, "growth", 6.8, f, sem_force=0.005 * f, D_chamber=r["width"] * 6.8e-3)
-        paths.append(p)
-    assert len(paths) == 3
+        f = force[(r["walls"], r["width"])] * (1.0 if r["bottom"] is None else 1.02)
+        below = 6.8e-3 * (1.0 if r["bottom"] is None else 1.25 * 3 + 0.25 * 2)
+        write_run(p, "growth", 6.8, f, sem_force=0.005 * f, D_chamber=r["width"] * 6.8e-3,
+                  below_end=below)
+        (paths if r["bottom"] is None else deep).append(p)
+    assert len(paths) == 3 and len(deep) == 2
+    # the deeper slabs: their own figure, the soil below the tip at the end read back
+    dv = chamber_dataset(paths + deep, study)
+    assert sorted(float(x) for x in dv["below_end"].values) == \
+        pytest.approx([1.0, 1.0, 1.0, 4.25, 4.25])
+    assert dv.sizes["vert"] == 2 and np.allclose(dv["vert_rel_diff"].values, 0.02, atol=1e-3)
+    png, _ = fig_chamber_depth(dv, tmp_path / "fd.png")
+    assert png.stat().st_size > 5000 and layout_problems(LAST["figure"]) == []
+    assert len(LAST["figure"].axes[0].lines) >= 2 * 3  # two walls: a line and two markers
     ds = chamber_dataset(paths, study)
     assert ds["steady"].values.all()
     # at 5 D_root: 10.4 against 9.8 MPa, 5.9 % apart (+ 1.96 x 0.7 %): the bracket closes

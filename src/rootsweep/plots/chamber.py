@@ -184,6 +184,11 @@ def fig_chamber_curves(ds, out):
     return save(fig, out)
 
 
+def _same(a, b):
+    """Equal, NaN (unrefined) equal to NaN."""
+    return (math.isnan(a) and math.isnan(b)) or a == b
+
+
 def fig_chamber_depth(ds, out):
     """The vertical test: pressure against the soil left below the tip at the end of the
     travel, one panel per width with deeper slabs (series slab and deeper ones, seed 0,
@@ -207,7 +212,7 @@ def fig_chamber_depth(ds, out):
                         if float(ds["width"].values[k]) == w and str(ds["mode"].values[k]) == mode
                         and str(ds["walls"].values[k]) == b and int(ds["seed"].values[k]) == 0
                         and not math.isnan(float(ds["bottom"].values[k]))
-                        and float(ds["rref"].values[k]) == float(ds["rref"].values[series[0]])
+                        and _same(float(ds["rref"].values[k]), float(ds["rref"].values[series[0]]))
                         and str(ds["comp"].values[k]) == str(ds["comp"].values[series[0]])]
                 ks = sorted(series + deep, key=lambda k: float(ds["below_end"].values[k]))
                 x = [float(ds["below_end"].values[k]) for k in ks]
