@@ -1,9 +1,6 @@
 # Penetration runs: growth and push, any ratio, chamber, velocity and representation;
 # step s: dt = safety x the Gershgorin bound, sp: safety x the spectral critical step.
 
-STEP_KIND = {"s": "gershgorin", "sp": "spectral"}
-
-
 rule penetrate:
     input:
         packing="results/packings/intruder_r{ratio}_c{cd50}.h5",

@@ -85,7 +85,7 @@ rule compact_plain:
     benchmark:
         "results/benchmarks/compact_plain_c{cd50}.tsv"
     params:
-        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50),
+        sample=lambda w: plain_sample(w.cd50),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"
@@ -108,7 +108,7 @@ rule compact_plain_seed:
     benchmark:
         "results/benchmarks/compact_plain_c{cd50}_seed{seed}.tsv"
     params:
-        sample=lambda w: dict(config["sample"], D_chamber=float(w.cd50) * D50, seed=int(w.seed)),
+        sample=lambda w: plain_sample(w.cd50, w.seed),
     threads: THREADS
     conda:
         "../envs/rootsweep.yaml"

@@ -1,4 +1,4 @@
-"""A profile's chamber study as a table of runs: exact `key~value` file names, the sample
+"""The chamber study as a table of runs: exact `key~value` file names, the sample
 section of every packing and the runs of every study (workflow/rules/chamber.smk calls
 this; nothing here simulates).
 
@@ -12,8 +12,8 @@ radius; ``none``: unrefined) are in the same unit. A packing compacted by radius
 (``rref~1_comp~growth``); the wall protocol (the default) adds nothing.
 """
 
-from .scenes.sample import tall_chamber
-from .workflow import exact
+from ..scenes.sample import tall_chamber
+from ..workflow import exact
 
 UNITS = ("root", "d50")
 COMPACTIONS = ("walls", "growth")

@@ -1,0 +1,303 @@
+"""The main workflow's runs from a profile: file names, packings, the seeds and mass scaling
+of every sweep point, and the speed-against-error target's settings with the rules that
+refuse some of them (nothing here simulates; workflow/rules/common.smk binds these names).
+
+Every number in a file name is spelled by ``workflow.fmt`` (the planned value, written
+exactly), so a run is found by its values and runs with the value its name says:
+
+``results/runs/<mode>_r<ratio>_c<D_chamber/D50>[_<lev>]_v<velocity>_<representation>_<step><safety>_m<density scale>.h5``
+
+lev: ``pr`` refined packing, ``az`` active zone, ``praz`` both, ``sd<k>`` the packing of seed
+k; step: ``s`` = safety x the Gershgorin bound, ``sp`` = safety x the spectral critical step.
+"""
+
+import copy
+import os
+
+from ..config import validate as validate_sections
+from ..scenes.penetration import density_scale_for, inertial_number
+from ..scenes.refinement import refinement_radius
+from ..scenes.sample import tall_chamber
+from ..workflow import fmt
+
+STEP_TOKEN = {"gershgorin": "s", "spectral": "sp"}
+STEP_KIND = {v: k for k, v in STEP_TOKEN.items()}
+LEVER_TOKEN = {"refinement": "pr", "active_zone": "az", "refinement+active_zone": "praz"}
+
+
+class SweepPlan:
+    """The runs of one workflow profile (a config mapping, as Snakemake loads it)."""
+
+    def __init__(self, config):
+        self.config = config
+        # the package's schema checks the sample and penetration sections (key + range);
+        # the sections with the package's defaults filled in: the admissibility rules read
+        # these, never defaults of their own
+        self.checked = validate_sections({"sample": copy.deepcopy(config["sample"]),
+                                          "penetration": copy.deepcopy(config["penetration"])})
+        sve = config.get("speed_vs_error", {}) or {}
+        validate_sections({"sample": dict(copy.deepcopy(config["sample"]),
+                                          refinement=copy.deepcopy(sve.get("refinement"))),
+                           "penetration": dict(copy.deepcopy(config["penetration"]),
+                                               active_zone=copy.deepcopy(sve.get("active_zone")))})
+        pen = config["penetration"]
+        self.sve = sve
+        self.sve_in_main = bool(sve.get("in_main", True))
+        self.d50 = float(config["sample"].get("D50", 0.001))
+        self.threads = config["threads"]
+        self.velocity = pen["velocity"]
+        self.representation = pen.get("representation", "analytic")
+        self.safety = pen.get("safety", 0.5)
+        self.density_scale = pen.get("density_scale", 1.0)
+        self.step = STEP_TOKEN[pen.get("time_step") or config["sample"].get("time_step",
+                                                                             "gershgorin")]
+        sw = config["sweep"]
+        self.seeds = [int(k) for k in sw.get("seeds", [0])]
+        self.seeds_below = float(sw.get("seeds_below", 1.0))
+        self.sens = config["sensitivity"]
+        tc = fmt(config["triaxial"]["chamber_per_d50"])
+        self.plain = f"results/packings/plain_c{tc}.h5"
+        self.triax = f"results/triaxial/plain_c{tc}.h5"
+        self.triax_periodic = self.periodic_triaxial_path(
+            config["triaxial"].get("periodic_grains", 8000), config["sample"]["porosity"])
+
+    # ---- packings
+    def chamber_d50(self, ratio, per_root=None):
+        """D_chamber / D50 for a ratio: max(per_root x D_root, per_d50 x D50) (paper: 20, 136)."""
+        c = self.config["chamber"]
+        k = c["per_root"] if per_root is None else per_root
+        return max(k * float(ratio), c["per_d50"])
+
+    @staticmethod
+    def packing_path(ratio, cd50):
+        return f"results/packings/intruder_r{fmt(ratio)}_c{fmt(cd50)}.h5"
+
+    def chamber_geometry(self, ratio, cd50):
+        """(H_chamber, tip_height) [m] of a packing (scenes/sample.py tall_chamber): room
+        below the tip for penetration.max_travel and its bottom margin; the cube without it."""
+        return tall_chamber(float(cd50) * self.d50, float(ratio) * self.d50, self.d50,
+                            self.config["penetration"].get("max_travel"))
+
+    def intruder_sample(self, ratio, cd50, **extra):
+        """The sample section of a packing compacted around the intruder at (ratio, cd50)."""
+        height, tip = self.chamber_geometry(ratio, cd50)
+        return dict(self.config["sample"], D_chamber=float(cd50) * self.d50, H_chamber=height,
+                    intruder={"ratio": float(ratio), "tip_height": tip}, **extra)
+
+    def plain_sample(self, cd50, seed=None):
+        """The sample section of a plain packing (the triaxial test's) cd50 D50 wide."""
+        smp = dict(self.config["sample"], D_chamber=float(cd50) * self.d50)
+        return smp if seed is None else dict(smp, seed=int(seed))
+
+    # ---- the sweep
+    def seeds_at(self, ratio):
+        """Packings (sample.seed values) of a sweep point: an ensemble below seeds_below,
+        where one packing's grains decide the answer; the profile's own packing (seed 0)
+        above."""
+        return self.seeds if float(ratio) < self.seeds_below else [0]
+
+    def density_scale_at(self, ratio, velocity=None):
+        """Mass scaling of a run: penetration.density_scale, or with sweep.inertial_target
+        set the largest power of 2 (at most sweep.max_density_scale) keeping the scaled
+        inertial number at or below the target (scenes/penetration.py density_scale_for)."""
+        sw = self.config["sweep"]
+        target = sw.get("inertial_target")
+        if not target:
+            return self.density_scale
+        smp = self.checked["sample"]
+        return density_scale_for(self.velocity if velocity is None else float(velocity),
+                                 float(ratio) * self.d50, self.d50, smp["density"],
+                                 smp["pressure"], target, sw.get("max_density_scale", 16.0))
+
+    def run_path(self, mode, ratio, cd50=None, velocity=None, rep=None, safety=None,
+                 mscale=None, lev="", step=None):
+        """The run file of (mode, ratio, chamber, ...); defaults: the profile's penetration
+        section (module docstring: the name's fields)."""
+        cd50 = self.chamber_d50(ratio) if cd50 is None else cd50
+        tag = f"_{lev}" if lev else ""
+        v = self.velocity if velocity is None else velocity
+        return (f"results/runs/{mode}_r{fmt(ratio)}_c{fmt(cd50)}{tag}_v{fmt(v)}"
+                f"_{self.representation if rep is None else rep}"
+                f"_{self.step if step is None else step}"
+                f"{fmt(self.safety if safety is None else safety)}"
+                f"_m{fmt(self.density_scale if mscale is None else mscale)}.h5")
+
+    def seed_run_path(self, mode, ratio, seed, **kw):
+        """The run of one packing seed (seed 0: the profile's own packing)."""
+        lev = "" if int(seed) == 0 else f"sd{int(seed)}"
+        return self.run_path(mode, ratio, mscale=self.density_scale_at(ratio), lev=lev, **kw)
+
+    def sweep_table(self):
+        """The sweep's runs as dicts (stage, mode, ratio, seed, path): growth at every sweep
+        ratio, push at push_ratios, each over seeds_at(ratio)."""
+        sw = self.config["sweep"]
+        return [dict(stage=stage, mode=mode, ratio=float(r), seed=k,
+                     path=self.seed_run_path(mode, r, k))
+                for stage, mode, ratios in (("growth sweep", "growth", sw["ratios"]),
+                                            ("push", "push", sw["push_ratios"]))
+                for r in ratios for k in self.seeds_at(r)]
+
+    def sweep_runs(self):
+        return [e["path"] for e in self.sweep_table()]
+
+    def sensitivity_chamber_runs(self):
+        """Fig. 5a: D_chamber = k D_root exactly (no D50 floor), k from
+        sensitivity.chamber_per_root."""
+        r = self.sens["ratio"]
+        return [self.run_path("growth", r, k * r, mscale=self.density_scale_at(r))
+                for k in self.sens["chamber_per_root"]]
+
+    def sensitivity_velocity_runs(self):
+        return [self.run_path("growth", self.sens["ratio"], velocity=v)
+                for v in self.sens["velocities"]]
+
+    # ---- triaxial tests
+    @staticmethod
+    def periodic_triaxial_path(grains, porosity, seed=0):
+        """results/triaxial/periodic_n<grains>_p<porosity>_s<seed>.h5: the periodic-cell test."""
+        return f"results/triaxial/periodic_n{int(grains)}_p{fmt(porosity)}_s{int(seed)}.h5"
+
+    def triaxial_size_runs(self):
+        """The triaxial_sizes target's tests: periodic cells (per porosity: sizes and seeds)
+        and rigid-wall boxes (sample.porosity) of about the same sizes."""
+        ts = self.config.get("triaxial_sizes")
+        if not ts:
+            return []
+        out = []
+        for entry in ts["periodic"]:
+            if len(entry["grains"]) != len(entry["seeds"]):
+                raise ValueError("triaxial_sizes.periodic: grains and seeds must have the same "
+                                 "length (packings per size)")
+            out += [self.periodic_triaxial_path(n, entry["porosity"], k)
+                    for n, m in zip(entry["grains"], entry["seeds"]) for k in range(m)]
+        w = ts["walls"]
+        if len(w["chamber_per_d50"]) != len(w["seeds"]):
+            raise ValueError("triaxial_sizes.walls: chamber_per_d50 and seeds must have the "
+                             "same length (packings per box)")
+        out += [f"results/triaxial/plain_c{fmt(c)}_seed{k}.h5"
+                for c, m in zip(w["chamber_per_d50"], w["seeds"]) for k in range(m)]
+        return out
+
+    # ---- speed against error
+    def inertial(self, ratio, velocity, scale):
+        """The inertial number of a run (scenes/penetration.py inertial_number) at the
+        profile's density x scale and pressure."""
+        smp = self.checked["sample"]
+        return inertial_number(velocity, float(ratio) * self.d50, self.d50,
+                               smp["density"] * scale, smp["pressure"])
+
+    def lever_refusal(self, ratio, lever, value, cd50, velocity):
+        """Why the speed_vs_error target cannot run a lever setting, or None: mass scaling
+        past penetration.inertial_bound, a sphere chain below chain_min_ratio, the active
+        zone with servo walls, a refinement radius that reaches the walls."""
+        if lever == "density_scale":
+            bound = self.checked["penetration"].get("inertial_bound", 0.1)
+            i = self.inertial(ratio, velocity, value)
+            if i > bound:
+                return f"inertial number {i:.3g} > {bound}"
+        elif lever == "representation":
+            lo = self.sve.get("chain_min_ratio", 1.0)
+            if value == "sphere_chain" and ratio < lo:
+                # the chain spheres (radius D_root/2) take grain-scale forces with the
+                # stiffness 2 Ec R_root: they overlap grains by more than half their radius
+                # and the run stops (measured at D_root/D50 = 0.1)
+                return (f"D_root/D50 < chain_min_ratio = {lo}: chain spheres overlap grains "
+                        f"beyond max_overlap")
+        elif lever in LEVER_TOKEN:
+            walls = self.config["penetration"].get("walls", "fixed")
+            if "active_zone" in lever and walls != "fixed":
+                return f"penetration.walls = {walls}: frozen grains do not follow servo walls"
+            if "refinement" in lever:
+                r_ref = refinement_radius(self.sve["refinement"], ratio, 1.0)  # in D50
+                if r_ref >= 0.5 * cd50:
+                    return (f"refinement radius {r_ref:.3g} D50 reaches the walls of a "
+                            f"{cd50:.4g} D50 chamber")
+        return None
+
+    def sve_settings(self):
+        """(entries, refused): every run of the speed_vs_error target (dicts ratio, lever,
+        value, role, path[, baseline]) and the settings refused (``lever_refusal``)."""
+        entries, refused = [], []
+        sve = self.sve
+        ref = sve["reference"]
+        for ratio in sve["ratios"]:
+            # the reference and the safety lever: safety x the Gershgorin bound (a
+            # guaranteed step), whatever the profile's own kind
+            base = dict(velocity=ref["velocity"], rep=ref["representation"],
+                        safety=ref["safety"], mscale=ref["density_scale"], step="s")
+            cd = self.chamber_d50(ratio)
+            entries.append(dict(ratio=ratio, lever="reference", value="", role="reference",
+                                path=self.run_path("growth", ratio, cd, **base)))
+            entries.append(dict(ratio=ratio, lever="default", value="", role="default",
+                                path=self.seed_run_path("growth", ratio, 0)))
+            for lever, values in sve["levers"].items():
+                for v in values:
+                    kw, cdl = dict(base), cd
+                    if lever in ("refinement", "active_zone", "refinement+active_zone"):
+                        # value: the chamber scale it runs at (1: the profile's chamber); at a
+                        # scale != 1 the comparison is with the plain run of the same chamber
+                        cdl = v * cd
+                    elif lever == "chamber_scale":
+                        cdl = v * cd  # the profile's chamber, enlarged (or shrunk) by v
+                    why = self.lever_refusal(ratio, lever, v, cdl, kw["velocity"])
+                    if why is not None:
+                        refused.append(dict(ratio=ratio, lever=lever, value=v, why=why))
+                        continue
+                    if lever == "safety":
+                        kw["safety"] = v
+                    elif lever == "spectral":
+                        # dt = v x the spectral critical step, followed through the run
+                        kw["safety"] = v
+                        kw["step"] = "sp"
+                    elif lever == "velocity":
+                        kw["velocity"] = v
+                    elif lever == "density_scale":
+                        kw["mscale"] = v
+                    elif lever == "representation":
+                        kw["rep"] = v
+                    elif lever == "seed":
+                        kw["lev"] = f"sd{int(v)}"  # another realization of the same packing
+                    elif lever in LEVER_TOKEN:
+                        kw["lev"] = LEVER_TOKEN[lever]
+                        if v != 1.0:
+                            # the enlarged chamber at the profile's own settings (4x cheaper
+                            # than the reference's), lever off and on: the difference is the
+                            # lever's
+                            prof = dict(velocity=self.velocity, rep=self.representation,
+                                        safety=self.safety, mscale=self.density_scale)
+                            plain = self.run_path("growth", ratio, cdl, **prof)
+                            entries.append(dict(ratio=ratio, lever="chamber_scale", value=v,
+                                                role="lever", path=plain))
+                            entries.append(dict(ratio=ratio, lever=lever, value=v,
+                                                role="lever", baseline=plain,
+                                                path=self.run_path("growth", ratio, cdl,
+                                                                   **prof, lev=kw["lev"])))
+                            continue
+                    elif lever != "chamber_scale":
+                        raise ValueError(f"speed_vs_error.levers: unknown lever {lever!r}")
+                    entries.append(dict(ratio=ratio, lever=lever, value=v, role="lever",
+                                        path=self.run_path("growth", ratio, cdl, **kw)))
+        seen, unique = set(), []
+        for e in entries:  # a chamber lever may be listed twice
+            key = (e["ratio"], e["lever"], str(e["value"]), e["path"])
+            if key not in seen:
+                seen.add(key)
+                unique.append(e)
+        return unique, refused
+
+    # ---- the report's speed table
+    def all_benchmarks(self):
+        """Snakemake benchmark TSVs of every simulation in the main DAG."""
+        runs = self.sweep_runs() + self.sensitivity_chamber_runs() + \
+            self.sensitivity_velocity_runs()
+        if self.sve_in_main:
+            runs += [e["path"] for e in self.sve_settings()[0]]
+        stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
+        names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
+        packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
+                        .replace("_az", "").replace("_sd", "_seed") for s in stems})
+        names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
+        cd = fmt(self.config["triaxial"]["chamber_per_d50"])
+        names += [f"results/benchmarks/compact_plain_c{cd}.tsv",
+                  f"results/benchmarks/triaxial_c{cd}.tsv", "results/benchmarks/numba_warm.tsv"]
+        return names

@@ -1,0 +1,125 @@
+"""The main workflow's planner (rootsweep.plan.SweepPlan): exact names, the table of runs of a
+profile and the rules that refuse a lever setting, each against an independent computation."""
+
+import copy
+import math
+
+import pytest
+import yaml
+
+from rootsweep.plan import SweepPlan
+from rootsweep.workflow import name_values
+
+CONFIG = yaml.safe_load(open("config/config.yaml"))
+SMOKE = yaml.safe_load(open("config/smoke.yaml"))
+
+
+def _profile(**changes):
+    cfg = copy.deepcopy(CONFIG)
+    for path, value in changes.items():
+        node = cfg
+        keys = path.split("__")
+        for k in keys[:-1]:
+            node = node.setdefault(k, {})
+        node[keys[-1]] = value
+    return cfg
+
+
+def test_run_names_carry_the_planned_values_exactly():
+    p = SweepPlan(_profile(chamber__per_root=2.34, chamber__per_d50=15.912))
+    # D_chamber = max(2.34 x 6.8, 15.912) = 15.912 D50: written as planned, not rounded
+    assert p.chamber_d50(6.8) == 15.912
+    path = p.run_path("growth", 6.8)
+    assert "_c15.912_" in path and path.startswith("results/runs/growth_r6.8_")
+    assert p.packing_path(6.8, p.chamber_d50(6.8)).endswith("intruder_r6.8_c15.912.h5")
+    # 2.34 x 10 = 23.4 (> 15.912): the product, to 12 significant digits
+    assert "_c23.4_" in p.run_path("growth", 10.0)
+    assert p.run_path("push", 0.1, velocity=0.3, rep="sphere_chain", safety=0.25,
+                      mscale=4.0, step="s", lev="pr") == \
+        "results/runs/push_r0.1_c15.912_pr_v0.3_sphere_chain_s0.25_m4.h5"
+
+
+def test_sweep_table_has_an_ensemble_below_seeds_below_only():
+    p = SweepPlan(_profile(sweep__ratios=[0.1, 0.5, 1.0, 6.8], sweep__push_ratios=[0.1, 6.8],
+                           sweep__seeds=[0, 1, 2], sweep__seeds_below=1.0))
+    t = p.sweep_table()
+    count = {}
+    for e in t:
+        count[(e["mode"], e["ratio"])] = count.get((e["mode"], e["ratio"]), 0) + 1
+    assert count == {("growth", 0.1): 3, ("growth", 0.5): 3, ("growth", 1.0): 1,
+                     ("growth", 6.8): 1, ("push", 0.1): 3, ("push", 6.8): 1}
+    assert len({e["path"] for e in t}) == len(t)
+    seeded = [e["path"] for e in t if e["seed"] == 2]
+    assert all("_sd2_" in s for s in seeded) and len(seeded) == 3
+    assert not any("_sd0_" in e["path"] for e in t)
+
+
+def test_density_scale_keeps_the_inertial_number_below_the_target():
+    """With sweep.inertial_target: the largest power of 2 <= max_density_scale whose inertial
+    number I = (v / D_root) D50 sqrt(s rho / p) stays at or below the target (computed here
+    from the definition, not by the package)."""
+    p = SweepPlan(_profile(sweep__inertial_target=0.05, sweep__max_density_scale=16.0))
+    rho = p.checked["sample"]["density"]
+    pres = p.checked["sample"]["pressure"]
+    for ratio in (0.1, 1.0, 6.8, 15.0):
+        s = p.density_scale_at(ratio)
+        i = lambda sc: (1.0 / (ratio * 1e-3)) * 1e-3 * math.sqrt(sc * rho / pres)  # noqa: E731
+        assert s in (1.0, 2.0, 4.0, 8.0, 16.0)
+        assert i(s) <= 0.05 * (1 + 1e-12) or s == 1.0
+        if s < 16.0:
+            assert i(2 * s) > 0.05
+        assert p.inertial(ratio, 1.0, s) == pytest.approx(i(s), rel=1e-12)
+    # without a target: the penetration section's scale
+    assert SweepPlan(_profile(penetration__density_scale=4.0)).density_scale_at(6.8) == 4.0
+
+
+def test_lever_refusals_name_their_cause():
+    p = SweepPlan(_profile(penetration__walls="lateral_servo"))
+    # mass scaling past penetration.inertial_bound (0.1): I = 0.024 x sqrt(s) at 6.8, 1 m/s
+    why = p.lever_refusal(6.8, "density_scale", 64.0, 12.0, 1.0)
+    assert why is not None and "inertial number" in why and "> 0.1" in why
+    assert p.lever_refusal(6.8, "density_scale", 4.0, 12.0, 1.0) is None
+    assert "chain_min_ratio" in p.lever_refusal(0.1, "representation", "sphere_chain", 10, 1)
+    assert p.lever_refusal(6.8, "representation", "sphere_chain", 12.0, 1.0) is None
+    assert "frozen grains" in p.lever_refusal(6.8, "active_zone", 1.0, 12.0, 1.0)
+    # R_ref = max(1 D_root, 3 D50, D_root / 2 + 2 D50) = 6.8 D50 at 6.8: reaches the walls
+    # of a 12 D50 chamber (radius 6), not of a 24 D50 one
+    assert "reaches the walls" in p.lever_refusal(6.8, "refinement", 1.0, 12.0, 1.0)
+    assert p.lever_refusal(6.8, "refinement", 2.0, 24.0, 1.0) is None
+    fixed = SweepPlan(_profile(penetration__walls="fixed"))
+    assert fixed.lever_refusal(6.8, "active_zone", 1.0, 12.0, 1.0) is None
+
+
+def test_speed_vs_error_settings_of_the_smoke_profile():
+    """Every setting once, each refused one out of the runs with its reason, a lever at a
+    chamber scale != 1 paired with the plain run of that chamber."""
+    p = SweepPlan(copy.deepcopy(SMOKE))
+    entries, refused = p.sve_settings()
+    paths = [e["path"] for e in entries]
+    assert len(paths) == len(set((e["ratio"], e["lever"], str(e["value"]), e["path"])
+                                 for e in entries))
+    for r in refused:
+        assert r["why"]
+        assert not any(e["lever"] == r["lever"] and e["value"] == r["value"]
+                       and e["ratio"] == r["ratio"] for e in entries)
+    for e in entries:
+        if "baseline" in e:
+            assert e["baseline"] in paths
+            kv_l, kv_b = e["path"].split("_v")[0], e["baseline"].split("_v")[0]
+            assert kv_l.rsplit("_", 1)[0] == kv_b  # same chamber, lever token added
+    with pytest.raises(ValueError, match="unknown lever"):
+        SweepPlan(_profile(speed_vs_error__levers={"shake": [1]})).sve_settings()
+
+
+def test_bench_and_packing_names_follow_the_runs():
+    p = SweepPlan(copy.deepcopy(SMOKE))
+    names = p.all_benchmarks()
+    assert len(names) == len(set(names))
+    for r in p.sweep_runs():
+        stem = r.rsplit("/", 1)[1][:-3]
+        assert f"results/benchmarks/{stem}.tsv" in names
+    assert p.periodic_triaxial_path(8000, 0.41, 2) == \
+        "results/triaxial/periodic_n8000_p0.41_s2.h5"
+    # the chamber study's names read back with the same reader
+    assert name_values("results/chamber/runs/mode~growth_walls~fixed_ratio~6.8_top~1.5"
+                       "_wroot~5_rref~none_seed~0.h5")["wroot"] == "5"
