@@ -93,10 +93,10 @@ chamber_study:
       protocol_widths: [2, 3, 5]
       # the base's share: at 10 and 20 D_root the same growth runs with 3 D_root of soil
       # left below the tip at the end of the travel instead of penetration.max_travel's 0.75
-      # and the slab-height series at 20 D_root: 6 and 10 D_root below the tip
+      # and the slab-height series at 20 D_root: 6 D_root below the tip (76,000 grains)
       vertical_test:
         - {widths: [10, 20], bottom: 3, modes: [growth]}
-        - {widths: [20], bottom: [6, 10], modes: [growth]}
+        - {widths: [20], bottom: [6], modes: [growth]}
       # the refinement error: R_ref against the unrefined packing at one width (growth,
       # both walls, wall-servo packings), the unrefined packings' seeds for the spread
       refinement_test: {width: 5, rref: [1, 1.5], seeds: [0, 1]}
