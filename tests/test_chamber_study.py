@@ -310,6 +310,23 @@ def test_chamber_files_to_fig5_end_to_end(tmp_path):
     assert store.read(tmp_path / "sweep2.h5").attrs["chamber_source"].endswith("chamber2.h5")
     png, _ = plots.fig5_sensitivity(tmp_path / "sweep2.h5", tmp_path / "f5b.png")
     assert png.stat().st_size > 5000
+    # two studies (the second in D50, as at D_root/D50 = 0.1): one more panel, each study
+    # read back whole under its own prefix, and replacing them again leaves no third
+    from rootsweep.plots.chamber import studies_from_sweep
+    d50 = chamber_dataset(paths, dict(study, unit="d50"))
+    d50.attrs["unit"] = "d50"
+    store.write(d50, tmp_path / "chamber_d50.h5")
+    for _ in range(2):
+        summary.replace_chamber_study(tmp_path / "sweep2.h5",
+                                      [tmp_path / "chamber.h5", tmp_path / "chamber_d50.h5"],
+                                      tmp_path / "sweep3.h5")
+        both = studies_from_sweep(store.read(tmp_path / "sweep3.h5"))
+        assert [c.sizes["run"] for c in both] == [3, 3]
+        assert [c.attrs["unit"] for c in both] == ["root", "d50"]
+    png, _ = plots.fig5_sensitivity(tmp_path / "sweep3.h5", tmp_path / "f5c.png")
+    fig = LAST["figure"]
+    assert len(fig.axes) == 3 and layout_problems(fig) == []
+    assert "D_{50}" in fig.axes[2].get_xlabel() and fig.axes[2].get_title(loc="left").startswith("(c)")
 
 
 def test_refinement_test_compaction_sets_the_baseline_and_the_refined_packings():

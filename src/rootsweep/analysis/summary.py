@@ -157,32 +157,47 @@ def triaxial_attrs(path, prefix):
     return out
 
 
-def attach_chamber_study(ds, attrs, path):
-    """ds with the chamber study's per-run table (the analysis file at `path`) as chamber_*
-    on dim chamber_run, its verdict and settings into attrs as chamber_* (Fig. 5a)."""
+def study_prefix(k):
+    """The variable prefix of the k-th chamber study in a sweep file: chamber_ (the first),
+    chamber1_, chamber2_, ... (each on its own dim <prefix>run)."""
+    return "chamber_" if k == 0 else f"chamber{k}_"
+
+
+def attach_chamber_study(ds, attrs, path, k=0):
+    """ds with the k-th chamber study's per-run table (the analysis file at `path`) as
+    <prefix>* on dim <prefix>run, its verdict and settings into attrs as <prefix>*
+    (study_prefix(k); Fig. 5a and the panels after it)."""
+    pre = study_prefix(k)
     cds = store.read(path)
-    keep = {f"chamber_{v}": cds[v].rename(run="chamber_run") for v in cds.data_vars
+    keep = {f"{pre}{v}": cds[v].rename(run=f"{pre}run") for v in cds.data_vars
             if cds[v].dims == ("run",)}
     ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
     for key, val in cds.attrs.items():
         if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",
                                                             "refine_from", "rref",
                                                             "compaction"):
-            attrs[f"chamber_{key}"] = val
-    attrs["chamber_source"] = str(path)
+            attrs[f"{pre}{key}"] = val
+    attrs[f"{pre}source"] = str(path)
     return ds
 
 
-def replace_chamber_study(sweep_path, chamber_path, out):
-    """A stored sweep file with its chamber study replaced by the analysis file at
-    chamber_path, written to out (Fig. 5a then regenerates from stored results only:
-    plots.fig5_sensitivity(out, ...))."""
+def _is_study_key(name):
+    return name.startswith("chamber_") or (name.startswith("chamber")
+                                           and name[len("chamber"):].split("_")[0].isdigit())
+
+
+def replace_chamber_study(sweep_path, chamber_paths, out):
+    """A stored sweep file with its chamber studies replaced by the analysis files at
+    chamber_paths (one path or a list, in panel order), written to out (Fig. 5 then
+    regenerates from stored results only: plots.fig5_sensitivity(out, ...))."""
+    if isinstance(chamber_paths, (str, bytes)) or hasattr(chamber_paths, "__fspath__"):
+        chamber_paths = [chamber_paths]
     ds = store.read(sweep_path)
-    ds = ds.drop_vars([v for v in ds.data_vars if v.startswith("chamber_")])
-    if "chamber_run" in ds.dims:
-        ds = ds.drop_dims("chamber_run")
-    attrs = {k: v for k, v in ds.attrs.items() if not k.startswith("chamber_")}
-    ds = attach_chamber_study(ds, attrs, chamber_path)
+    ds = ds.drop_vars([v for v in ds.data_vars if _is_study_key(str(v))])
+    ds = ds.drop_dims([d for d in ds.dims if _is_study_key(str(d))])
+    attrs = {k: v for k, v in ds.attrs.items() if not _is_study_key(k)}
+    for k, path in enumerate(chamber_paths):
+        ds = attach_chamber_study(ds, attrs, path, k)
     ds.attrs = attrs
     store.write(ds, out)
     return out
@@ -340,9 +355,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             attrs.update(sattrs)
 
     for k, path in enumerate(chamber_study):
-        if k:
-            raise ValueError("analyse: one chamber-study file at a time (chamber_study)")
-        ds = attach_chamber_study(ds, attrs, path)
+        ds = attach_chamber_study(ds, attrs, path, k)
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),

@@ -52,17 +52,26 @@ def _plain_ticks(ax, widths):
         ax.yaxis.set_minor_formatter(NullFormatter())
 
 
-def from_sweep(sweep):
-    """The chamber-study table stored in a sweep file (chamber_* on dim chamber_run, attrs
-    chamber_*) as the analysis file's Dataset, or None."""
-    names = [v for v in sweep.data_vars if v.startswith("chamber_")
-             and sweep[v].dims == ("chamber_run",)]
+def from_sweep(sweep, k=0):
+    """The k-th chamber-study table stored in a sweep file (<prefix>* on dim <prefix>run,
+    attrs <prefix>*; analysis.summary.study_prefix) as the analysis file's Dataset, or None."""
+    pre = "chamber_" if k == 0 else f"chamber{k}_"
+    names = [v for v in sweep.data_vars if v.startswith(pre)
+             and sweep[v].dims == (f"{pre}run",)]
     if not names:
         return None
-    ds = xr.Dataset({v[len("chamber_"):]: sweep[v].rename(chamber_run="run") for v in names})
-    ds.attrs = {k[len("chamber_"):]: v for k, v in sweep.attrs.items()
-                if k.startswith("chamber_")}
+    ds = xr.Dataset({v[len(pre):]: sweep[v].rename({f"{pre}run": "run"}) for v in names})
+    ds.attrs = {a[len(pre):]: v for a, v in sweep.attrs.items() if a.startswith(pre)}
     return ds
+
+
+def studies_from_sweep(sweep):
+    """Every chamber study stored in a sweep file, in order."""
+    out, k = [], 0
+    while (cds := from_sweep(sweep, k)) is not None:
+        out.append(cds)
+        k += 1
+    return out
 
 
 def draw_series(ax, ds, mode, unit_label=True):

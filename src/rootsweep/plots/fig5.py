@@ -1,5 +1,6 @@
 """Fig. 5: sensitivity of the steady mean force at D_root/D50 = 6.8 to (a) the chamber size
-D_chamber/D_root and (b) the tip velocity (the paper picks 20 and 1 m/s)."""
+D_chamber/D_root and (b) the tip velocity (the paper picks 20 and 1 m/s); with more chamber
+studies stored (e.g. D_root/D50 = 0.1 in D50, the paper's 136 D50), one panel each after (b)."""
 
 import numpy as np
 
@@ -11,21 +12,24 @@ PANELS = (
 )
 
 
-def _chamber_panel(ax, ds, cds):
-    """(a) from the chamber study (plots/chamber.draw_series, growth), the profile's own
-    sensitivity runs beside it as pressure, the paper's 20 D_root marked."""
+def _chamber_panel(ax, ds, cds, tag="a", own=True):
+    """A chamber study's panel (plots/chamber.draw_series, growth): (a) the first study with
+    the profile's own sensitivity runs beside it as pressure (own), the paper's choice marked
+    (20 D_root, or 136 D50 for a study in D50)."""
     from .chamber import draw_series
     draw_series(ax, cds, "growth")
     name = "sens_chamber_mean_force"
-    if name in ds and np.isfinite(ds[name].values).any():
+    in_d50 = cds.attrs.get("unit", "root") == "d50"
+    if own and not in_d50 and name in ds and np.isfinite(ds[name].values).any():
         ratio = float(ds.attrs.get("sens_chamber_ratio", cds.attrs.get("ratio", np.nan)))
         d_root = ratio * float(cds["D50"].values[0])
         area = np.pi * d_root ** 2 / 4.0
         x = ds["sensitivity_chamber_ratio"].values
         ax.plot(x, ds[name].values / area / 1e6, "x", color="0.35", ms=6,
                 label="the profile's own sensitivity runs")
-    ax.axvline(20.0, color="0.5", ls=":", lw=1, label="paper's choice: 20")
-    ax.set_title(f"(a) chamber width, growth, $D_{{root}}/D_{{50}}$ = "
+    paper = 136.0 if in_d50 else 20.0
+    ax.axvline(paper, color="0.5", ls=":", lw=1, label=f"paper's choice: {paper:g}")
+    ax.set_title(f"({tag}) chamber width, growth, $D_{{root}}/D_{{50}}$ = "
                  f"{float(cds.attrs.get('ratio', np.nan)):g}", loc="left", fontsize=10)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.18), frameon=False)
 
@@ -34,10 +38,13 @@ def fig5_sensitivity(sweep_path, out):
     """Mean force +/- SEM vs D_chamber/D_root and vs velocity, from the sweep file; with
     the chamber study in it (analyse's chamber_study), panel (a) is the study's pressure
     against the width, both boundary types, out to the paper's 20 D_root."""
-    from .chamber import from_sweep
+    from .chamber import studies_from_sweep
     ds = read(sweep_path)
-    cds = from_sweep(ds)
-    fig, axes = new_figure(2, height=3.6 if cds is None else 4.4)
+    studies = studies_from_sweep(ds)
+    cds = studies[0] if studies else None
+    fig, axes = new_figure(2 + max(len(studies) - 1, 0), height=3.6 if cds is None else 4.4)
+    for ax, cdk, tag in zip(axes[2:], studies[1:], "cdefgh"):
+        _chamber_panel(ax, ds, cdk, tag, own=False)
     for ax, (prefix, dim, label, chosen, _), tag in zip(axes, PANELS, "ab"):
         if tag == "a" and cds is not None:
             _chamber_panel(ax, ds, cds)
