@@ -219,8 +219,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     its defaults); only runs that pass enter the table, the fits and the headlines.
     chamber_study: analysis files of the chamber study (analysis/chamber.py; e.g. the
     committed docs/reproduction/chamber/ ones), copied in as chamber_* on dim chamber_run
-    (Fig. 5a draws them; attrs chamber_converged_width_<mode>).
-    Returns the Dataset (see the store contract in DESIGN.md section 4).
+    (Fig. 5a draws the first, later ones under chamber<k>_; attrs <prefix>converged_width_<mode>).
+    Returns the Dataset (its names: docs/architecture.md, "The result store").
     """
     t0 = time.perf_counter()
     rule = SteadyRule.from_config(steady)

@@ -22,7 +22,7 @@ from .fig8 import fig8_growth_vs_push
 from .speed import fig_speed
 from .triaxial import fig_triaxial, fig_triaxial_sizes
 
-#: standard file names (DESIGN.md section 4) of each figure function
+#: standard file names (docs/architecture.md, "The result store") of each figure function
 FIGURE_NAMES = {
     "fig5": "fig5_sensitivity.png",
     "fig6": "fig6_force_pressure.png",
