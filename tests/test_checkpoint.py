@@ -2,6 +2,7 @@
 again resumes from its last checkpoint and writes the same series, bit for bit, as the run
 that was never interrupted; a checkpoint of other settings is not resumed."""
 
+import json
 import os
 import signal
 import subprocess
@@ -102,3 +103,94 @@ def test_checkpoint_of_other_settings_is_not_resumed(intruder_packing, tmp_path)
     r2 = penetrate(s2, 1e-3, "growth", 3.0, 0.4e-3, 20, "lateral_servo", 1e5,
                    checkpoint=path, checkpoint_every=2, checkpoint_key="velocity 3")
     assert not r2["resumed"] and r2["system"] is s2
+
+
+# ---- compaction (rootsweep compact writes <out>.ckpt every compaction.checkpoint_every steps)
+
+def _compaction_config(path, method, every):
+    path.write_text(yaml.safe_dump({"sample": {
+        "D_chamber": 0.006, "H_chamber": 0.010, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
+        "intruder": {"ratio": 2.0, "tip_height": 0.006},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": method,
+                       "checkpoint_every": every}}}))
+    return path
+
+
+def _same_packing(a, b):
+    """Every stored array equal, the steps and the stage log too (provenance aside)."""
+    for name in a.data_vars:
+        assert np.array_equal(a[name].values, b[name].values), name
+    for key in ("steps", "time", "dt", "porosity", "compaction_stages"):
+        assert a.attrs[key] == b.attrs[key], key
+
+
+def test_killed_compaction_resumes_bit_for_bit(tmp_path):
+    """Radius growth, then the wall protocol: killed with SIGKILL after its second
+    checkpoint, run again, it resumes and writes the packing of the run never interrupted."""
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    cfg = _compaction_config(tmp_path / "c.yaml", "growth", 2000)
+    argv = [sys.executable, "-m", "rootsweep.cli", "compact", "--config", str(cfg), "--out"]
+    ref = tmp_path / "ref.h5"
+    subprocess.run(argv + [str(ref)], env=env, check=True, capture_output=True)
+    assert not (tmp_path / "ref.h5.ckpt").exists()  # spent once the packing is written
+    out, ckpt = tmp_path / "pk.h5", tmp_path / "pk.h5.ckpt"
+    p = subprocess.Popen(argv + [str(out)], env=env, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    first = None
+    t_end = time.monotonic() + 300
+    while time.monotonic() < t_end and p.poll() is None:
+        if ckpt.exists():
+            if first is None:
+                first = ckpt.stat().st_mtime_ns
+            elif ckpt.stat().st_mtime_ns != first:
+                break
+        time.sleep(0.02)
+    assert p.poll() is None, "the compaction ended before it could be killed: lengthen it"
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    assert ckpt.exists() and not out.exists()
+    done = int(store.read(ckpt).attrs["steps"])
+    r = subprocess.run(argv + [str(out)], env=env, check=True, capture_output=True, text=True)
+    assert "resumed from the checkpoint" in r.stdout and not ckpt.exists()
+    a, b = store.read(ref), store.read(out)
+    assert 0 < done < int(a.attrs["steps"])
+    _same_packing(a, b)
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_compaction_resumed_in_process_in_each_stage(tmp_path):
+    """The wall protocol stopped after each of several checkpoints (the progress callback
+    raises once a new one is on disk) and resumed each time: the same packing as one run,
+    whatever stage the checkpoint was taken in; a checkpoint of other settings is ignored."""
+    from rootsweep.scenes.checkpoint import load_compaction
+    smp = cfgmod.validate(yaml.safe_load(_compaction_config(tmp_path / "c.yaml", "walls",
+                                                            0).read_text()))["sample"]
+    ref, _ = compact(smp)
+    ckpt = tmp_path / "x.ckpt"
+    seen, stages = set(), set()
+
+    def stop_at_new_checkpoint(s, stage, sig, ub):
+        if ckpt.exists() and ckpt.stat().st_mtime_ns not in seen:
+            seen.add(ckpt.stat().st_mtime_ns)
+            st = json.loads(store.read(ckpt).attrs["checkpoint_state"])
+            stages.add((st["stage"], st["k"]))
+            raise _Stop
+
+    resumed = 0
+    while True:
+        try:
+            s, info = compact(smp, stop_at_new_checkpoint, checkpoint=ckpt,
+                              checkpoint_every=1000, checkpoint_key="k")
+            break
+        except _Stop:
+            resumed += 1
+    assert info["resumed"] and resumed >= 3
+    # resumed in more than one stage, and within a round of the friction's lowering
+    assert {"compact", "lower"} <= {st for st, _ in stages}, stages
+    assert any(st == "lower" and k > 0 for st, k in stages), stages
+    assert s.state_sha256() == ref.state_sha256() and s.steps == ref.steps
+    assert load_compaction(ckpt, "other settings") is None

@@ -61,8 +61,14 @@ def _compact(args):
         bar.set_postfix_str(f"{stage}; walls {sig.min() / 1e3:.1f}-{sig.max() / 1e3:.1f} kPa; "
                             f"porosity {dg.porosity(s):.4f}; unbalanced {ub:.3g}")
 
-    s, info = compact(smp, progress)
+    from .scenes.checkpoint import checkpoint_path, run_key
+    ckpt = checkpoint_path(args.out)
+    s, info = compact(smp, progress, checkpoint=ckpt,
+                      checkpoint_every=smp["compaction"]["checkpoint_every"],
+                      checkpoint_key=run_key(sample=smp))
     bar.close()
+    if info["resumed"]:
+        print(f"resumed from the checkpoint {ckpt}")
     attrs = store.provenance(cfg, numba.get_num_threads(), info["wall_seconds"], s.steps, s.n)
     attrs["compaction_stages"] = info["stages"]
     attrs["porosity_target"] = smp["porosity"]
@@ -80,6 +86,7 @@ def _compact(args):
         core = f", refined core {sigma / 1e3:.1f} kPa ({int(mask.sum())} grains)"
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
+    ckpt.unlink(missing_ok=True)  # the packing is complete: its checkpoint is spent
     print(f"{args.out}: {s.n} grains, porosity {ds.attrs['porosity']:.4f}, wall stresses "
           f"{', '.join(f'{v / 1e3:.2f}' for v in ds['wall_stress'].values)} kPa, "
           f"unbalanced {ds.attrs['unbalanced_force_ratio']:.4f}, coordination "

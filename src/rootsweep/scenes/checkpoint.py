@@ -1,5 +1,5 @@
-"""Checkpoints of a long run (issue 12): a killed penetration resumes from its last one and
-ends bit for bit where the uninterrupted run ends.
+"""Checkpoints of a long run (issue 12): a killed penetration or compaction resumes from its
+last one and ends bit for bit where the uninterrupted run ends.
 
 A checkpoint is a packing file (packing.to_dataset: positions, velocities, spins, springs,
 the neighbour list's reference positions and order, walls, intruder, time-step state) plus
@@ -26,10 +26,9 @@ def checkpoint_path(out):
     return out.with_name(out.name + ".ckpt")
 
 
-def save(path, system, key, loop, rec, tip_forces, tip_time):
-    """Write the checkpoint: the system, the loop scalars (a JSON-able mapping) and the
-    records so far (rec: name -> list; tip_forces / tip_time: lists of arrays)."""
-    s = system
+def _system_dataset(s):
+    """The system as a packing dataset plus what a packing does not hold (masses as run,
+    net forces and torques, active-zone flags, the core's info vector)."""
     ds = packing.to_dataset(s)
     ds["inv_mass"] = ("particle", s.by_id("inv_m"), {"units": "kg-1"})
     ds["inv_inertia"] = ("particle", s.by_id("inv_i"), {"units": "kg-1 m-2"})
@@ -38,34 +37,13 @@ def save(path, system, key, loop, rec, tip_forces, tip_time):
     ds["frozen"] = ("particle", s.by_id("frozen").astype(np.int8), {"units": "1"})
     ds["wake"] = ("particle", s.by_id("wake").astype(np.int8), {"units": "1"})
     ds["core_info"] = ("info", np.asarray(s.info, float), {"units": "1"})
-    for name, values in rec.items():
-        v = np.asarray(values, dtype=float)
-        dims = ("record",) if v.ndim == 1 else ("record", "wall")
-        ds[f"rec_{name}"] = (dims, v.reshape((len(values),) + v.shape[1:]), {"units": "1"})
-    ds["rec_tip_contact_force"] = ("tip_contact", _cat(tip_forces, float), {"units": "N"})
-    ds["rec_tip_contact_record"] = ("tip_contact", _cat(tip_time, np.int64), {"units": "1"})
-    ds.attrs.update(checkpoint_key=key, checkpoint_loop=json.dumps(loop),
-                    checkpoint_zone=json.dumps(s.zone))
-    store.write(ds, path)
+    ds.attrs["checkpoint_zone"] = json.dumps(s.zone)
+    return ds
 
 
-def _cat(parts, dtype):
-    return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
-
-
-def load(path, key, max_overlap):
-    """(system, loop, rec, tip_forces, tip_time) from the checkpoint at `path`, or None when
-    there is none or it belongs to other settings (its key differs)."""
-    path = Path(path)
-    if not path.exists():
-        return None
-    try:
-        ds = store.read(path)
-    except (OSError, ValueError):
-        return None  # a torn file cannot happen (atomic writes); anything else: start over
-    if ds.attrs.get("checkpoint_key") != key:
-        return None
-    s = packing.from_dataset(ds, max_overlap=max_overlap)
+def _restore_system(ds, **overrides):
+    """The system of a checkpoint dataset (_system_dataset's inverse)."""
+    s = packing.from_dataset(ds, **overrides)
     order = s.ids
     s.inv_m = np.ascontiguousarray(np.asarray(ds["inv_mass"].values)[order])
     s.inv_i = np.ascontiguousarray(np.asarray(ds["inv_inertia"].values)[order])
@@ -76,6 +54,73 @@ def load(path, key, max_overlap):
     s.frozen = np.ascontiguousarray(np.asarray(ds["frozen"].values)[order]).astype(np.int8)
     s.wake = np.ascontiguousarray(np.asarray(ds["wake"].values)[order]).astype(np.int8)
     s.info[:] = ds["core_info"].values
+    return s
+
+
+def _read(path, key):
+    """The checkpoint dataset at path when it holds `key`, else None."""
+    if path is None or not Path(path).exists():
+        return None
+    try:
+        ds = store.read(path)
+    except (OSError, ValueError):
+        return None  # a torn file cannot happen (atomic writes); anything else: start over
+    return ds if ds.attrs.get("checkpoint_key") == key else None
+
+
+def save_compaction(path, key, system, state, stages, full_radius, elapsed):
+    """Write a compaction's checkpoint: the system, the protocol's state (a JSON-able
+    mapping), the stages so far, the drawn radii (growth; by particle id) and the wall time
+    spent so far."""
+    ds = _system_dataset(system)
+    if full_radius is not None:
+        ds["growth_full_radius"] = ("particle", np.asarray(full_radius, float), {"units": "m"})
+    ds.attrs.update(checkpoint_key=key, checkpoint_state=json.dumps(state),
+                    checkpoint_stages=json.dumps([list(x) for x in stages]),
+                    checkpoint_elapsed=float(elapsed))
+    store.write(ds, path)
+
+
+def load_compaction(path, key, smp=None):
+    """(system, state, stages, drawn radii or None, wall time so far) from a compaction's
+    checkpoint holding `key`, or None."""
+    ds = _read(path, key)
+    if ds is None:
+        return None
+    s = _restore_system(ds)
+    full = np.ascontiguousarray(ds["growth_full_radius"].values) \
+        if "growth_full_radius" in ds else None
+    stages = [tuple(x) for x in json.loads(ds.attrs["checkpoint_stages"])]
+    return (s, json.loads(ds.attrs["checkpoint_state"]), stages, full,
+            float(ds.attrs["checkpoint_elapsed"]))
+
+
+def save(path, system, key, loop, rec, tip_forces, tip_time):
+    """Write the checkpoint: the system, the loop scalars (a JSON-able mapping) and the
+    records so far (rec: name -> list; tip_forces / tip_time: lists of arrays)."""
+    s = system
+    ds = _system_dataset(s)
+    for name, values in rec.items():
+        v = np.asarray(values, dtype=float)
+        dims = ("record",) if v.ndim == 1 else ("record", "wall")
+        ds[f"rec_{name}"] = (dims, v.reshape((len(values),) + v.shape[1:]), {"units": "1"})
+    ds["rec_tip_contact_force"] = ("tip_contact", _cat(tip_forces, float), {"units": "N"})
+    ds["rec_tip_contact_record"] = ("tip_contact", _cat(tip_time, np.int64), {"units": "1"})
+    ds.attrs.update(checkpoint_key=key, checkpoint_loop=json.dumps(loop))
+    store.write(ds, path)
+
+
+def _cat(parts, dtype):
+    return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
+
+
+def load(path, key, max_overlap):
+    """(system, loop, rec, tip_forces, tip_time) from the checkpoint at `path`, or None when
+    there is none or it belongs to other settings (its key differs)."""
+    ds = _read(path, key)
+    if ds is None:
+        return None
+    s = _restore_system(ds, max_overlap=max_overlap)
     loop = json.loads(ds.attrs["checkpoint_loop"])
     rec = {}
     for name in ds.data_vars:

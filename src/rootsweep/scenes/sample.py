@@ -191,7 +191,12 @@ def growth_cloud(smp):
 
 class Compaction:
     """Runs the protocol; ``progress(system, stage, wall_stress, unbalanced)`` is called
-    every chunk."""
+    every chunk.
+
+    The protocol is a state machine advanced one chunk (or one growth increment) at a time
+    (``_advance``), so that a long compaction can write checkpoints between chunks
+    (``run(checkpoint=...)``: scenes/checkpoint.py) and a killed one resumes from its last
+    checkpoint to the same packing, bit for bit."""
 
     def __init__(self, smp, progress=None):
         self.smp = smp
@@ -212,109 +217,168 @@ class Compaction:
                 f"{dg.porosity(s):.4f}. Raise compaction.max_steps.")
         return ok, sig, ub
 
-    def _grow(self, s, full, scale):
-        """Grow every radius by one factor in the fixed box until full size (0. of the
-        protocol with compaction.method = 'growth'): the stress builds up in every shell at
-        once, where walls closing in on a graded cloud let the coarse shells arch over the
-        core. The growth per step is compaction.growth_rate_loose while the grains touch
-        less than once each on average, then compaction.growth_rate (slow enough to stay
-        quasi-static near jamming). The walls stay fixed: a wall servo would answer the
-        growth's brief force peaks on the outer grains by retreating (measured: the box
-        loosened from porosity 0.44 to 0.52 while the grains grew)."""
+    def _grow_step(self, s, st):
+        """One radius increment of stage 0 (compaction.method = 'growth'): every radius
+        grown by one factor in the fixed box. The growth per step is
+        compaction.growth_rate_loose while the grains touch less than once each on average,
+        then compaction.growth_rate (slow enough to stay quasi-static near jamming). The
+        walls stay fixed: a wall servo would answer the growth's brief force peaks on the
+        outer grains by retreating (measured: the box loosened from porosity 0.44 to 0.52
+        while the grains grew). The stress builds up in every shell at once, where walls
+        closing in on a graded cloud let the coarse shells arch over the core."""
         c = self.smp["compaction"]
-        p = self.smp["pressure"]
         every = int(c["growth_every"])
-        steps0 = s.steps
-        while scale < 1.0:
-            z = 2.0 * touching_in_list(s.pos, s.rad, s.row, s.pj) / s.n
-            rate = c["growth_rate_loose"] if z < 1.0 else c["growth_rate"]
-            scale = min(1.0, scale * (1.0 + rate * every))
-            s.set_radii(full * scale)
-            s.run(every)
-            if (s.steps - steps0) % self.smp["compaction"]["chunk"] < every:
-                ok, sig, ub = is_equilibrated(s, p, self.smp["stress_tol"],
-                                              self.smp["unbalanced_tol"])
-                if self.progress is not None:
-                    self.progress(s, f"radius growth to {scale:.4f}", sig, ub)
-            if s.steps > c["max_steps"]:
-                raise InstabilityError(
-                    f"compaction by radius growth did not reach full size within "
-                    f"compaction.max_steps = {c['max_steps']} steps (scale {scale:.4f}). "
-                    f"Raise compaction.max_steps or compaction.growth_rate.")
-        s.set_time_step(s.time_step, s.safety)  # the step of the full-size grains
-        self.stages.append(("radius growth", c["friction_start_deg"], s.steps,
-                            dg.porosity(s)))
+        z = 2.0 * touching_in_list(s.pos, s.rad, s.row, s.pj) / s.n
+        rate = c["growth_rate_loose"] if z < 1.0 else c["growth_rate"]
+        st["scale"] = scale = min(1.0, st["scale"] * (1.0 + rate * every))
+        s.set_radii(self.full * scale)
+        s.run(every)
+        if (s.steps - st["steps0"]) % c["chunk"] < every:
+            ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
+                                          self.smp["unbalanced_tol"])
+            if self.progress is not None:
+                self.progress(s, f"radius growth to {scale:.4f}", sig, ub)
+        if s.steps > c["max_steps"]:
+            raise InstabilityError(
+                f"compaction by radius growth did not reach full size within "
+                f"compaction.max_steps = {c['max_steps']} steps (scale {scale:.4f}). "
+                f"Raise compaction.max_steps or compaction.growth_rate.")
+        if scale >= 1.0:
+            s.set_time_step(s.time_step, s.safety)  # the step of the full-size grains
+            self.stages.append(("radius growth", c["friction_start_deg"], s.steps,
+                                dg.porosity(s)))
+            self._start_servo(s)
+            st["stage"] = "compact"
 
-    def run(self):
+    def _start_servo(self, s):
+        s.walls.servo(self.smp["pressure"])
+        s.servo_max_step = min(s.servo_max_step,
+                               self.smp["compaction"]["max_wall_speed"] * s.dt)
+
+    def _advance(self, s, st):
+        """One chunk of the protocol from state st (a JSON-able mapping: stage, phi, tan_phi,
+        the chunk count of the stage's round, the growth scale)."""
         smp = self.smp
-        t0 = time.perf_counter()
+        p = smp["pressure"]
+        target = smp["porosity"]
+        stage = st["stage"]
+        if stage == "grow":
+            self._grow_step(s, st)
+        elif stage == "compact":
+            # 1. compaction at the starting friction, to the target stress
+            ok, sig, ub = self._chunk(s, f"compaction at {st['phi']:.2f} deg")
+            if np.all(np.abs(sig - p) <= smp["stress_tol"] * p) and \
+                    ub < 10 * smp["unbalanced_tol"]:
+                self.stages.append(("compaction", st["phi"], s.steps, dg.porosity(s)))
+                if dg.porosity(s) < target - smp["porosity_tol"]:
+                    raise ConfigError(
+                        f"sample.porosity = {target}: compaction at the starting friction "
+                        f"({st['phi']} deg) already gives porosity {dg.porosity(s):.4f}, "
+                        f"below the target. Raise sample.compaction.friction_start_deg "
+                        f"(allowed [0, 90)).")
+                st["tan_phi"] = math.tan(math.radians(st["phi"]))
+                st["stage"], st["k"] = "lower", 0
+        elif stage == "lower":
+            # 2. lower the friction while the porosity is above target: three chunks a round
+            if st["k"] == 0:
+                if not dg.porosity(s) > target:
+                    st["stage"] = "frictionless" if st["tan_phi"] == 0.0 else "check"
+                    return
+                tan_phi = st["tan_phi"]
+                if tan_phi < 1e-3:
+                    if tan_phi == 0.0:
+                        st["stage"] = "frictionless"
+                        return
+                    tan_phi = 0.0
+                else:
+                    tan_phi *= smp["compaction"]["friction_factor"]
+                st["tan_phi"] = tan_phi
+                st["phi"] = math.degrees(math.atan(tan_phi))
+                s.law = dataclasses.replace(s.law, phi_c_deg=st["phi"])
+            self._chunk(s, f"friction lowered to {st['phi']:.2f} deg")
+            st["k"] += 1
+            if st["k"] == 3:
+                self.stages.append(("lower friction", st["phi"], s.steps, dg.porosity(s)))
+                st["k"] = 0
+        elif stage == "frictionless":
+            # frictionless: let it settle before judging the porosity, until the target is
+            # reached or the walls hold the stress with a small unbalanced force (the strict
+            # criterion is for the final state: a frictionless packing creeps on and rarely
+            # meets it, 800,000 steps at 1,000 grains around a large intruder; the servo walls
+            # swing by +/- 2 % about the target in this stage)
+            if not dg.porosity(s) > target:
+                st["stage"] = "check"
+                return
+            ok, sig, ub = self._chunk(s, "frictionless")
+            if np.all(np.abs(sig - p) <= 3 * smp["stress_tol"] * p) and \
+                    ub < 10 * smp["unbalanced_tol"]:
+                st["stage"] = "check"
+        elif stage == "check":
+            reached = dg.porosity(s)
+            if reached > target + smp["porosity_tol"]:
+                raise ConfigError(
+                    f"sample.porosity = {target} cannot be reached with this PSD and chamber: "
+                    f"frictionless compaction to {p / 1e3:g} kPa gives porosity {reached:.4f}. "
+                    f"Raise sample.porosity (allowed range (0.26, 0.6)), widen the PSD or "
+                    f"enlarge sample.D_chamber (walls loosen the packing near them).")
+            # 3. restore the contact friction and re-equilibrate
+            s.law = law_from(smp["contact"])
+            st["stage"] = "restore"
+        elif stage == "restore":
+            if self._chunk(s, "friction restored")[0]:
+                self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps,
+                                    dg.porosity(s)))
+                st["stage"] = "done"
+        else:  # pragma: no cover
+            raise ValueError(f"compaction: unknown stage {stage!r}")
+
+    def _start(self):
+        """The system and the protocol's state at the start."""
+        smp = self.smp
         growth = smp["compaction"].get("method", "walls") == "growth"
         if growth:
             pos, full, scale, sides, intr = growth_cloud(smp)
             rad = full * scale
         else:
             pos, rad, sides, intr = loose_cloud(smp)
-        p = smp["pressure"]
+            full, scale = None, 1.0
         phi = smp["compaction"]["friction_start_deg"]
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
                    walls=Walls.box(0.0, sides), damping=smp["damping"], safety=smp["safety"],
                    intruder=intr, time_step=smp["time_step"])
-        if growth:
-            self._grow(s, full, scale)
-        s.walls.servo(p)
-        s.servo_max_step = min(s.servo_max_step, smp["compaction"]["max_wall_speed"] * s.dt)
-        # 1. compaction at the starting friction, to the target stress
-        while True:
-            ok, sig, ub = self._chunk(s, f"compaction at {phi:.2f} deg")
-            if np.all(np.abs(sig - p) <= smp["stress_tol"] * p) and ub < 10 * smp["unbalanced_tol"]:
-                break
-        self.stages.append(("compaction", phi, s.steps, dg.porosity(s)))
-        target = smp["porosity"]
-        if dg.porosity(s) < target - smp["porosity_tol"]:
-            raise ConfigError(
-                f"sample.porosity = {target}: compaction at the starting friction "
-                f"({phi} deg) already gives porosity {dg.porosity(s):.4f}, below the target. "
-                f"Raise sample.compaction.friction_start_deg (allowed [0, 90)).")
-        # 2. lower the friction while the porosity is above target
-        tan_phi = math.tan(math.radians(phi))
-        while dg.porosity(s) > target:
-            if tan_phi < 1e-3:
-                if tan_phi == 0.0:
-                    break
-                tan_phi = 0.0
-            else:
-                tan_phi *= smp["compaction"]["friction_factor"]
-            phi = math.degrees(math.atan(tan_phi))
-            s.law = dataclasses.replace(s.law, phi_c_deg=phi)
-            for _ in range(3):
-                self._chunk(s, f"friction lowered to {phi:.2f} deg")
-            self.stages.append(("lower friction", phi, s.steps, dg.porosity(s)))
-        if tan_phi == 0.0:
-            # frictionless: let it settle before judging the porosity, until the target is
-            # reached or the walls hold the stress with a small unbalanced force (the strict
-            # criterion is for the final state: a frictionless packing creeps on and rarely
-            # meets it, 800,000 steps at 1,000 grains around a large intruder; the servo walls
-            # swing by +/- 2 % about the target in this stage)
-            while dg.porosity(s) > target:
-                ok, sig, ub = self._chunk(s, "frictionless")
-                if np.all(np.abs(sig - p) <= 3 * smp["stress_tol"] * p) and \
-                        ub < 10 * smp["unbalanced_tol"]:
-                    break
-        reached = dg.porosity(s)
-        if reached > target + smp["porosity_tol"]:
-            raise ConfigError(
-                f"sample.porosity = {target} cannot be reached with this PSD and chamber: "
-                f"frictionless compaction to {p / 1e3:g} kPa gives porosity {reached:.4f}. "
-                f"Raise sample.porosity (allowed range (0.26, 0.6)), widen the PSD or enlarge "
-                f"sample.D_chamber (walls loosen the packing near them).")
-        # 3. restore the contact friction and re-equilibrate
-        s.law = law_from(smp["contact"])
-        while not self._chunk(s, "friction restored")[0]:
-            pass
-        self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps, dg.porosity(s)))
-        if smp.get("refinement"):
-            check_refined_core(s, smp)
-        self.wall_seconds = time.perf_counter() - t0
+        st = dict(stage="grow" if growth else "compact", phi=phi, tan_phi=None, k=0,
+                  scale=scale, steps0=s.steps)
+        if not growth:
+            self._start_servo(s)
+        # the drawn radii by particle id (the growth's end point)
+        self.full = None if full is None else np.ascontiguousarray(full)
+        return s, st
+
+    def run(self, checkpoint=None, every=0, key=""):
+        """The compacted System. checkpoint: a path written between chunks once `every`
+        steps have passed since the last one (0: never), with the settings' key; an existing
+        checkpoint of the same key is resumed (``self.resumed``), one of other settings
+        ignored and replaced."""
+        from . import checkpoint as ck
+        t0 = time.perf_counter()
+        elapsed = 0.0
+        self.resumed = False
+        got = ck.load_compaction(checkpoint, key, self.smp) if checkpoint else None
+        if got is None:
+            s, st = self._start()
+        else:
+            s, st, self.stages, self.full, elapsed = got
+            self.resumed = True
+        last = s.steps
+        while st["stage"] != "done":
+            if checkpoint and every and s.steps - last >= every:
+                ck.save_compaction(checkpoint, key, s, st, self.stages, self.full,
+                                   elapsed + time.perf_counter() - t0)
+                last = s.steps
+            self._advance(s, st)
+        if self.smp.get("refinement"):
+            check_refined_core(s, self.smp)
+        self.wall_seconds = elapsed + time.perf_counter() - t0
         return s
 
 
@@ -353,8 +417,9 @@ def check_refined_core(system, smp):
             f"(refinement.factor, max_scale), a wider R_ref, or no refinement.")
 
 
-def compact(smp, progress=None):
-    """Compact a sample; returns (system, info)."""
+def compact(smp, progress=None, checkpoint=None, checkpoint_every=0, checkpoint_key=""):
+    """Compact a sample; returns (system, info). With a checkpoint path: written every
+    checkpoint_every chunks, resumed when it holds the same key (info["resumed"])."""
     c = Compaction(smp, progress)
-    s = c.run()
-    return s, {"wall_seconds": c.wall_seconds, "stages": c.stages}
+    s = c.run(checkpoint, checkpoint_every, checkpoint_key)
+    return s, {"wall_seconds": c.wall_seconds, "stages": c.stages, "resumed": c.resumed}

@@ -54,6 +54,7 @@ properties:
           growth_rate: {type: number, exclusiveMinimum: 0, maximum: 0.001, default: 5.0e-6, description: "growth: relative radius growth per step once the grains touch (mean coordination >= 1)"}
           growth_rate_loose: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 1.0e-4, description: "growth: relative radius growth per step in the loose cloud (mean coordination < 1)"}
           growth_every: {type: integer, minimum: 1, maximum: 10000, default: 50, description: "growth: steps between radius increments (the neighbour list is rebuilt at each)"}
+          checkpoint_every: {type: integer, minimum: 0, default: 100000, description: "steps between checkpoints of `rootsweep compact` (<out>.ckpt, written between chunks; a killed compaction resumes from the last one bit for bit, scenes/checkpoint.py); 0: none"}
           max_wall_speed: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.5, description: "cap of the servo walls' speed [m/s]: faster walls fling grains into each other (and into a thin intruder)"}
       intruder:
         description: "compact the sample around the intruder (tip at tip_height, by default the centre; shaft up through the top wall)"
