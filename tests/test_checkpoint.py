@@ -54,16 +54,10 @@ def _argv(pk, cfg, out):
             "--config", str(cfg), "--ratio", "2", "--out", str(out)]
 
 
-def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
-    env = dict(os.environ, NUMBA_NUM_THREADS="2")
-    ref = tmp_path / "ref.h5"
-    subprocess.run(_argv(intruder_packing, _config(tmp_path / "c0.yaml", 0), ref), env=env,
-                   check=True, capture_output=True)
-    out = tmp_path / "run.h5"
-    ckpt = tmp_path / "run.h5.ckpt"
-    cfg = _config(tmp_path / "c1.yaml", 5)
-    p = subprocess.Popen(_argv(intruder_packing, cfg, out), env=env,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def _kill_after_second_checkpoint(argv, env, ckpt):
+    """Start argv, SIGKILL it once its checkpoint file has been written twice (the run well
+    under way, between two writes)."""
+    p = subprocess.Popen(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     first = None
     t_end = time.monotonic() + 300
     while time.monotonic() < t_end and p.poll() is None:
@@ -72,10 +66,21 @@ def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
                 first = ckpt.stat().st_mtime_ns
             elif ckpt.stat().st_mtime_ns != first:
                 break  # a second checkpoint: the run is well under way
-        time.sleep(0.05)
+        time.sleep(0.02)
     assert p.poll() is None, "the run ended before it could be killed: lengthen it"
     os.kill(p.pid, signal.SIGKILL)
     p.wait()
+
+
+def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
+    env = dict(os.environ, NUMBA_NUM_THREADS="2")
+    ref = tmp_path / "ref.h5"
+    subprocess.run(_argv(intruder_packing, _config(tmp_path / "c0.yaml", 0), ref), env=env,
+                   check=True, capture_output=True)
+    out = tmp_path / "run.h5"
+    ckpt = tmp_path / "run.h5.ckpt"
+    cfg = _config(tmp_path / "c1.yaml", 5)
+    _kill_after_second_checkpoint(_argv(intruder_packing, cfg, out), env, ckpt)
     assert ckpt.exists() and not out.exists()
     done = store.read(ckpt).sizes["record"]
     r = subprocess.run(_argv(intruder_packing, cfg, out), env=env, check=True,
@@ -135,20 +140,7 @@ def test_killed_compaction_resumes_bit_for_bit(tmp_path):
     subprocess.run(argv + [str(ref)], env=env, check=True, capture_output=True)
     assert not (tmp_path / "ref.h5.ckpt").exists()  # spent once the packing is written
     out, ckpt = tmp_path / "pk.h5", tmp_path / "pk.h5.ckpt"
-    p = subprocess.Popen(argv + [str(out)], env=env, stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL)
-    first = None
-    t_end = time.monotonic() + 300
-    while time.monotonic() < t_end and p.poll() is None:
-        if ckpt.exists():
-            if first is None:
-                first = ckpt.stat().st_mtime_ns
-            elif ckpt.stat().st_mtime_ns != first:
-                break
-        time.sleep(0.02)
-    assert p.poll() is None, "the compaction ended before it could be killed: lengthen it"
-    os.kill(p.pid, signal.SIGKILL)
-    p.wait()
+    _kill_after_second_checkpoint(argv + [str(out)], env, ckpt)
     assert ckpt.exists() and not out.exists()
     done = int(store.read(ckpt).attrs["steps"])
     r = subprocess.run(argv + [str(out)], env=env, check=True, capture_output=True, text=True)
