@@ -249,8 +249,9 @@ def _penetrate(args):
                           f"(sample.intruder.ratio = {it['ratio']})")
     s = packing.from_dataset(src, max_overlap=pen["max_overlap"])
     d50 = float(src.attrs["D50"])
-    z_tip = float(s.intr[3])
-    depth = travel_limit(pen, 2.0 * float(s.intr[4]), d50, z_tip - s.walls.pos[4])
+    from .dem.intruder import I_R, I_ZTIP
+    z_tip = float(s.intr[I_ZTIP])
+    depth = travel_limit(pen, 2.0 * float(s.intr[I_R]), d50, z_tip - s.walls.pos[4])
     rule, check_every = stop_rule(pen)
     bar = _progress_bar(f"{pen['mode']} ratio {args.ratio:g}")
 

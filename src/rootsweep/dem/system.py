@@ -13,7 +13,8 @@ import numpy as np
 from . import simulate
 from .cell_list import build_pairs, cell_grid, cell_order, touching_in_list, transpose_pairs
 from .history import NHIST, carry_history, set_springs_by_id, springs_by_id
-from .intruder import A_SHAFT_FZ, A_TIP_FZ, I_K, NACC, SLOT, empty_springs, no_intruder, padded
+from .intruder import (A_SHAFT_FZ, A_TIP_FZ, I_ACTIVE, I_K, I_VTIP, I_ZTIP, NACC, SLOT,
+                       empty_springs, no_intruder, padded)
 from .timestep import a_priori_time_step, critical_time_step
 from .walls import ABSENT, FIXED, SERVO
 
@@ -517,7 +518,7 @@ class System(ParticleViews):
         except Exception:  # the state may be garbage
             crit = "unknown (state not finite)"
         vmax = float(np.nanmax(np.abs(self.vel))) if self.vel.size else 0.0
-        if self.intr[0] != 0.0 and self.intr[7] != 0.0:
+        if self.intr[I_ACTIVE] != 0.0 and self.intr[I_VTIP] != 0.0:
             what += self._intruder_causes()
         raise InstabilityError(
             f"the run blew up at step {self.steps} (t = {self.time:.4e} s): {what}. "
@@ -533,7 +534,7 @@ class System(ParticleViews):
         radius R carrying p (2R)^2 overlaps its neighbours by about 4 p R / Ec, i.e. 4 p / Ec
         of its radius), with the distance from the tip to the bottom wall (soil trapped
         between them is compressed without end)."""
-        v = abs(self.intr[7])
+        v = abs(self.intr[I_VTIP])
         r_min = self.rad.min()
         dv = v * math.sqrt(1.0 / (self.inv_m.max() * self.law.Ec * r_min)) / r_min
         msg = (f"; the intruder tip moves at {v:g} m/s (penetration.velocity): a grain "
@@ -546,7 +547,7 @@ class System(ParticleViews):
             f_shaft = self.acc[A_SHAFT_FZ] / n_acc
             f = f_tip if ctx["mode"] == "growth" else f_tip + f_shaft
             p = f / ctx["area"]
-            gap = float(self.intr[3] - self.walls.pos[4])
+            gap = float(self.intr[I_ZTIP] - self.walls.pos[4])
             msg += (f"; the penetration pressure is {p / 1e6:.3g} MPa: grains pressed that "
                     f"hard overlap by about 4 p / Ec = {4.0 * p / self.law.Ec:.3g} of their "
                     f"radius; the tip is {gap / ctx['d_root']:.3g} D_root = "

@@ -19,14 +19,14 @@ import numpy as np
 
 from ..analysis.steady_state import SteadyRule, steady_test
 from ..dem import diagnostics as dg
-from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_R, I_VSHAFT,
-                            I_VTIP, I_ZTIP, I_ZTOP, NACC, intruder_contacts)
+from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_R,
+                            I_VSHAFT, I_VTIP, I_ZTIP, I_ZTOP, NACC, intruder_contacts)
 from ..dem.sphere_chain import to_sphere_chain
 from ..dem.system import TIME_STEP_METHODS, ConfigError
 from ..dem.timestep import critical_time_step
 
 REPRESENTATIONS = ("analytic", "sphere_chain")
-from ..dem.walls import FIXED
+from ..dem.walls import FIXED, SERVO
 
 
 WALL_TYPES = ("fixed", "servo", "lateral_servo")
@@ -156,7 +156,7 @@ def _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation, cha
     else:
         s.set_active_zone(None, 0, 0, 0)
     set_chamber_walls(s, walls, pressure)
-    s.walls.mode[:] = np.where(s.walls.mode == 1, 1, FIXED)
+    s.walls.mode[:] = np.where(s.walls.mode == SERVO, SERVO, FIXED)
 
 
 def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every=200,
@@ -206,7 +206,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     z0 = float(s.intr[I_ZTIP])
     wp = s.walls.pos
     gap0 = float(z0 - wp[4])  # wp is the live wall array: servo walls move during the run
-    if not (wp[0] < s.intr[1] < wp[1] and wp[2] < s.intr[2] < wp[3] and wp[4] < z0 < wp[5]):
+    if not (wp[0] < s.intr[I_AX] < wp[1] and wp[2] < s.intr[I_AY] < wp[3] and wp[4] < z0 < wp[5]):
         raise ConfigError("the intruder tip lies outside the chamber")
     if depth is None:
         raise ConfigError("penetration depth not given")
