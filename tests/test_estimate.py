@@ -42,3 +42,26 @@ def test_levers_lower_the_paper_profiles_cost():
     with_levers = sum(r[3] for r in estimate(cfg, levers=True))
     assert with_levers < 0.2 * plain
     assert plain == pytest.approx(5275, rel=0.02)  # the figure quoted in the README
+
+
+def test_a_refined_grown_slab_profile_is_estimated_as_laid_out():
+    """With sample.refinement, chamber.tip_depth and radius growth: the grain count is the
+    one the compaction lays out for that packing, and the compaction's steps the growth's."""
+    from rootsweep.estimate import COMPACTION_STEPS, GROWTH_COMPACTION_STEPS, run_cost
+    from rootsweep.plan import SweepPlan
+    cfg = yaml.safe_load(open("config/config.yaml"))
+    cfg["chamber"] = {"per_root": 10, "per_d50": 40, "tip_depth": {"per_root": 1.5,
+                                                                   "per_d50": 5}}
+    cfg["sample"]["refinement"] = {"per_root": 1.0, "per_d50": 5.0, "factor": 1.5,
+                                   "max_scale": 3.0, "layers": 4}
+    cfg["sample"]["compaction"] = {"method": "growth"}
+    plan = SweepPlan(cfg)
+    for ratio in (0.1, 6.8):
+        cd = plan.chamber_d50(ratio)
+        smp = cfgmod.validate({"sample": plan.intruder_sample(ratio, cd)})["sample"]
+        n, _, comp = run_cost(ratio, cd, cfg, 1.0, 2.0e6)
+        assert n == grain_count(smp)
+        assert comp == pytest.approx(n * GROWTH_COMPACTION_STEPS / 2.0e6 / 3600.0)
+    del cfg["sample"]["compaction"]
+    assert run_cost(6.8, 68, cfg, 1.0, 2.0e6)[2] == pytest.approx(
+        run_cost(6.8, 68, cfg, 1.0, 2.0e6)[0] * COMPACTION_STEPS / 2.0e6 / 3600.0)

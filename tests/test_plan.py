@@ -123,3 +123,22 @@ def test_bench_and_packing_names_follow_the_runs():
     # the chamber study's names read back with the same reader
     assert name_values("results/chamber/runs/mode~growth_walls~fixed_ratio~6.8_top~1.5"
                        "_wroot~5_rref~none_seed~0.h5")["wroot"] == "5"
+
+
+def test_tip_depth_makes_the_chamber_studys_slab():
+    """chamber.tip_depth: the tip per_root D_root (or per_d50 D50 below ratio_split) under
+    the top, 1.25 x (travel + margin) above the bottom, as the chamber study's slabs."""
+    from rootsweep.plan import study_sample, tip_depth_for
+    mt = CONFIG["penetration"]["max_travel"]
+    p = SweepPlan(_profile(chamber__tip_depth={"per_root": 1.5, "per_d50": 5.0}))
+    for ratio, depth in ((6.8, 1.5 * 6.8e-3), (0.1, 5e-3)):
+        assert tip_depth_for(p.config, ratio) == pytest.approx(depth, rel=1e-12)
+        h, tip = p.chamber_geometry(ratio, p.chamber_d50(ratio))
+        assert h - tip == pytest.approx(depth, rel=1e-12)
+    # the same packing as the chamber study's slab of that width (unit root, tip 1.5)
+    cd = p.chamber_d50(6.8)
+    smp = study_sample(CONFIG["sample"], mt, None, 6.8, "root", 1.5, cd / 6.8, None, 0)
+    assert p.intruder_sample(6.8, cd)["H_chamber"] == pytest.approx(smp["H_chamber"], rel=1e-12)
+    assert tip_depth_for(CONFIG, 6.8) is None  # the default profile: the cube rule
+    h, tip = SweepPlan(_profile()).chamber_geometry(6.8, 12.24)
+    assert h - tip == pytest.approx(0.5 * 12.24e-3, rel=1e-12)

@@ -1,10 +1,11 @@
 """Core-hours of a workflow profile, from its sizes and a measured throughput.
 
 grains  = (D_chamber^2 H_chamber - intruder volume inside) (1 - porosity) / mean grain volume,
-          H_chamber from penetration.max_travel (scenes/sample.py tall_chamber; the cube
-          without it)
+          H_chamber from penetration.max_travel and chamber.tip_depth (scenes/sample.py
+          tall_chamber; the cube without them); with sample.refinement the refined
+          packing's count in that chamber (shell by shell)
 steps   = compaction steps (measured on the default profile's packings, per grain count
-          independent to first order) + penetration steps travel / (v dt sqrt(s)), the
+          independent to first order; radius growth: GROWTH_COMPACTION_STEPS) + penetration steps travel / (v dt sqrt(s)), the
           travel the profile's limit (max_travel: an upper bound, runs stop once steady; or
           depth_fraction of the distance to the bottom), s the run's mass scaling
           (sweep.inertial_target); points below sweep.seeds_below count once per seed
@@ -31,6 +32,9 @@ ZONE_REACH = 2.1   # active grains: within ZONE_REACH x the zone radius of the t
 
 DT_REF = 2.0e-7  # s, safety 0.5, D50 = 1 mm, Table I law (measured: 1.96e-7 - 2.07e-7)
 COMPACTION_STEPS = 150_000  # median of the default profile's compactions
+# radius growth (sample.compaction.method = growth): 38,600-46,850 steps measured over the
+# chamber studies' packings, 5,875-52,202 grains (benchmarks/README.md)
+GROWTH_COMPACTION_STEPS = 45_000
 
 
 def mean_grain_volume(d50, spread=0.3):
@@ -47,16 +51,17 @@ def intruder_volume(d_root, length, half_angle_deg=30.0):
     return math.pi * r * r * (h / 3 + shaft)
 
 
-def geometry(ratio, cd50, d50, max_travel=None):
-    """(width, height, tip height) [m] of a packing."""
+def geometry(ratio, cd50, d50, max_travel=None, tip_depth=None):
+    """(width, height, tip height) [m] of a packing (tip_depth [m]: the slab of
+    chamber.tip_depth, plan.sweep.tip_depth_for)."""
     from .scenes.sample import tall_chamber
     width = cd50 * d50
-    height, tip = tall_chamber(width, ratio * d50, d50, max_travel)
+    height, tip = tall_chamber(width, ratio * d50, d50, max_travel, tip_depth=tip_depth)
     return width, height, tip
 
 
-def grains(ratio, cd50, d50, porosity, spread=0.3, max_travel=None):
-    width, height, tip = geometry(ratio, cd50, d50, max_travel)
+def grains(ratio, cd50, d50, porosity, spread=0.3, max_travel=None, tip_depth=None):
+    width, height, tip = geometry(ratio, cd50, d50, max_travel, tip_depth)
     v = width ** 2 * height - (intruder_volume(ratio * d50, height - tip) if ratio else 0.0)
     return v * (1 - porosity) / mean_grain_volume(d50, spread)
 
@@ -73,6 +78,31 @@ def refined_grains(ratio, cd50, cfg):
     if refinement_radius(smp["refinement"], ratio * smp["D50"], smp["D50"]) >= 0.5 * dc:
         return None  # the refinement radius reaches the walls: nothing to refine
     return float(refined_counts(smp, intruder_volume(ratio * smp["D50"], dc / 2))[2].sum())
+
+
+def sample_refined_grains(ratio, cd50, cfg):
+    """Grains of the profile's own refined packing (sample.refinement), in the profile's
+    chamber (its height and tip: geometry), as the compaction lays them out; None when the
+    refinement radius reaches the walls (the packing is then refused)."""
+    from .config import validate
+    from .plan.sweep import tip_depth_for
+    from .scenes.refinement import refined_counts, refinement_radius
+    d50 = cfg["sample"].get("D50", 0.001)
+    width, height, tip = geometry(ratio, cd50, d50, cfg["penetration"].get("max_travel"),
+                                  tip_depth_for(cfg, ratio))
+    smp = dict(cfg["sample"], D_chamber=width, H_chamber=height,
+               intruder={"ratio": ratio, "tip_height": tip})
+    smp = validate({"sample": smp})["sample"]
+    if refinement_radius(smp["refinement"], ratio * d50, d50) >= 0.5 * width:
+        return None
+    return float(refined_counts(smp, intruder_volume(ratio * d50, height - tip))[2].sum())
+
+
+def compaction_steps(cfg):
+    """Steps of one compaction: COMPACTION_STEPS for the wall servo, GROWTH_COMPACTION_STEPS
+    for radius growth (sample.compaction.method)."""
+    method = (cfg["sample"].get("compaction") or {}).get("method", "walls")
+    return GROWTH_COMPACTION_STEPS if method == "growth" else COMPACTION_STEPS
 
 
 def active_grains(ratio, cfg, n):
@@ -113,10 +143,14 @@ def mass_scale(ratio, cfg, velocity):
 
 def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=False,
              scale=None):
+    from .plan.sweep import tip_depth_for
     smp = cfg["sample"]
     d50 = smp.get("D50", 0.001)
     n = grains(ratio, cd50, d50, smp.get("porosity", 0.39), smp.get("psd", {}).get("spread", 0.3),
-               cfg["penetration"].get("max_travel"))
+               cfg["penetration"].get("max_travel"), tip_depth_for(cfg, ratio))
+    if smp.get("refinement"):  # the profile's packings are refined themselves
+        nr = sample_refined_grains(ratio, cd50, cfg)
+        n = n if nr is None else nr
     s = mass_scale(ratio, cfg, velocity) if scale is None else scale
     dt = DT_REF * (d50 / 1e-3) * (safety / 0.5) * math.sqrt(s)
     steps = travel(ratio, cd50, cfg) / (velocity * dt)
@@ -126,7 +160,7 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
         n = n if nr is None else nr
         na = active_grains(ratio, cfg, n)
         work = na + FROZEN_COST * (n - na)
-    return n, work * steps / rate / 3600.0, n * COMPACTION_STEPS / rate / 3600.0
+    return n, work * steps / rate / 3600.0, n * compaction_steps(cfg) / rate / 3600.0
 
 
 def seeds(ratio, cfg):

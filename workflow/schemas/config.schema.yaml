@@ -28,6 +28,14 @@ properties:
     properties:
       per_root: {type: number, exclusiveMinimum: 1, description: "D_chamber >= per_root x D_root (paper: 20)"}
       per_d50: {type: number, minimum: 3, description: "D_chamber >= per_d50 x D50 (paper: 136)"}
+      tip_depth:
+        description: "the chamber study's slab for the sweep: the tip per_root D_root (D_root/D50 >= penetration.max_travel.ratio_split) or per_d50 D50 (below) under the top, the travel and its margin (x 1.25) below it; null: the paper's cube rule (the tip D_chamber / 2 below the top)"
+        type: [object, "null"]
+        additionalProperties: false
+        properties:
+          per_root: {type: number, exclusiveMinimum: 0, maximum: 100}
+          per_d50: {type: number, exclusiveMinimum: 0, maximum: 1000}
+        required: [per_root, per_d50]
     required: [per_root, per_d50]
   sweep:
     type: object

@@ -25,6 +25,21 @@ STEP_KIND = {v: k for k, v in STEP_TOKEN.items()}
 LEVER_TOKEN = {"refinement": "pr", "active_zone": "az", "refinement+active_zone": "praz"}
 
 
+def tip_depth_for(config, ratio):
+    """The tip's depth below the top [m] of a sweep packing at this ratio, from
+    chamber.tip_depth: per_root D_root at or above penetration.max_travel.ratio_split (1),
+    per_d50 D50 below: the chamber study's slab (scenes/sample.py tall_chamber), whose height
+    only the travel, its margin and this depth set. None (no tip_depth): the paper's cube
+    rule, the tip D_chamber / 2 below the top."""
+    td = config["chamber"].get("tip_depth")
+    if not td:
+        return None
+    d50 = float(config["sample"].get("D50", 0.001))
+    split = float((config["penetration"].get("max_travel") or {}).get("ratio_split", 1.0))
+    ratio = float(ratio)
+    return td["per_root"] * ratio * d50 if ratio >= split else td["per_d50"] * d50
+
+
 class SweepPlan:
     """The runs of one workflow profile (a config mapping, as Snakemake loads it)."""
 
@@ -74,9 +89,11 @@ class SweepPlan:
 
     def chamber_geometry(self, ratio, cd50):
         """(H_chamber, tip_height) [m] of a packing (scenes/sample.py tall_chamber): room
-        below the tip for penetration.max_travel and its bottom margin; the cube without it."""
+        below the tip for penetration.max_travel and its bottom margin, the tip D_chamber / 2
+        below the top (or chamber.tip_depth: tip_depth_for); the cube without max_travel."""
         return tall_chamber(float(cd50) * self.d50, float(ratio) * self.d50, self.d50,
-                            self.config["penetration"].get("max_travel"))
+                            self.config["penetration"].get("max_travel"),
+                            tip_depth=tip_depth_for(self.config, ratio))
 
     def intruder_sample(self, ratio, cd50, **extra):
         """The sample section of a packing compacted around the intruder at (ratio, cd50)."""
