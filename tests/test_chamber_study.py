@@ -379,3 +379,32 @@ def test_vertical_test_entries_and_bottom_lists_plan_one_slab_each():
     assert set(out) == {(20.0, 6.0), (20.0, 10.0)}  # no deeper run at 10 or at 20 / 3
     assert out[(20.0, 10.0)]["rel_diff"] == pytest.approx(-0.25)
     assert out[(20.0, 6.0)]["deep_max_overlap"] == 0.4
+
+
+def test_paired_difference_cancels_the_packings_fluctuation(tmp_path):
+    """Two runs on one packing (the same grain encounters: the same fluctuating series, one
+    3 % higher): the record-by-record difference is -3 % / 1.015 with a sigma far below the
+    independent one of the two steady means, and it decides the bracket; without run files
+    the independent estimate does."""
+    from synthetic_results import write_run
+    from rootsweep.analysis.chamber import convergence, paired_rel_diff, run_row
+    from rootsweep.analysis.steady_state import SteadyRule
+    area = math.pi * 6.8e-3 ** 2 / 4
+    f = 20e6 * area
+    pa = write_run(tmp_path / "mode~growth_walls~lateral_servo_ratio~6.8_top~1.5_wroot~20"
+                   "_rref~none_seed~0.h5", "growth", 6.8, f, sem_force=0.2 * f, seed=3)
+    pb = write_run(tmp_path / "mode~growth_walls~fixed_ratio~6.8_top~1.5_wroot~20"
+                   "_rref~none_seed~0.h5", "growth", 6.8, 1.03 * f, sem_force=0.2 * 1.03 * f,
+                   seed=3)
+    a, b = (run_row(p, SteadyRule()) for p in (pa, pb))
+    d, sd = paired_rel_diff(a, b)
+    assert d == pytest.approx(-0.03 / 1.015, rel=1e-6)
+    assert sd < 0.2 * math.hypot(a["steady_sem_pressure"], b["steady_sem_pressure"]) / \
+        (0.5 * (a["steady_mean_pressure"] + b["steady_mean_pressure"]))
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[20], seeds=[0],
+                 walls=["lateral_servo", "fixed"], modes=["growth"])
+    check = convergence([a, b], study)["growth"]["checks"][0]
+    assert check["converged"] and check["paired_rel_diff"] == pytest.approx(d)
+    # the same two runs without their files: the independent sigma (~28 %) fails the 10 %
+    bare = [dict(r, path="") for r in (a, b)]
+    assert not convergence(bare, study)["growth"]["checks"][0]["converged"]

@@ -9,7 +9,11 @@ pressure climbs.
 Convergence (per mode), from the width series only (seed 0; refined from the study's
 refine_from on):
 * bracket: at one width both boundary types steady and |p_fixed - p_servo| within
-  ``bracket_tol`` (10 %) of their mean, the 95 % interval of the difference included;
+  ``bracket_tol`` (10 %) of their mean, the 95 % interval of the difference included; the
+  two runs share their packing, so where the run files are at hand the difference is taken
+  record by record over their common steady depths (``paired_rel_diff``: the grains the tip
+  meets, and their fluctuation, are the same in both) and its blocking SEM is the sigma;
+  the independent difference of the two steady means is kept beside it;
 * successive: two successive widths of one boundary type both steady and within
   ``successive_tol`` (5 %) of the wider one, the 95 % interval included.
 The converged width is the smallest width where either holds (for successive sizes: the
@@ -31,7 +35,7 @@ from .. import store
 from ..plan import other_comp, series_comp, series_rref, vertical_cases
 from ..workflow import name_values
 from .runs import run_result, window_mean
-from .steady_state import SteadyRule
+from .steady_state import SteadyRule, blocking_sem
 
 Z95 = 1.96
 
@@ -68,6 +72,7 @@ def run_row(path, rule):
         trend=float(r["steady_trend"]), window_start=lo, window_end=planned,
         window_mean_pressure=wmean, window_sem_pressure=wsem, window_records=nrec,
         travel_D_root=float(r["travel_D_root"]), max_overlap=float(r["max_overlap"]),
+        travel=float(r["travel"]), steady_start_depth=float(r["steady_start_depth"]),
         wall_seconds=float(r.get("wall_seconds", math.nan)),
         compaction_seconds=float(pack.get("wall_seconds", math.nan)),
         porosity=float(pack.get("porosity", math.nan)),
@@ -82,6 +87,33 @@ def _rel_diff(a, sa, b, sb):
     d = (a - b) / m
     sd = math.hypot(sa, sb) / m
     return d, sd
+
+
+def paired_rel_diff(a, b):
+    """The two boundary types on one packing compared record by record: (p_a - p_b) over
+    the depths both runs are steady and travelled (from the later steady start to the
+    shorter travel; b interpolated onto a's record depths), relative to the mean of both,
+    and its 1-sigma from the blocking SEM of the difference series. The grains the tip
+    meets are the same in both runs, so their common fluctuation cancels: the uncertainty
+    is the boundary's, not the packing's. (NaN, NaN) without run files or common depths."""
+    pa_path, pb_path = a.get("path"), b.get("path")
+    if not pa_path or not pb_path:
+        return math.nan, math.nan
+    lo = max(a.get("steady_start_depth", math.nan), b.get("steady_start_depth", math.nan))
+    hi = min(a.get("travel", math.nan), b.get("travel", math.nan))
+    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+        return math.nan, math.nan
+    with xr.open_dataset(pa_path, engine=store.ENGINE) as da, \
+            xr.open_dataset(pb_path, engine=store.ENGINE) as db:
+        xa, ya = da["depth"].values.astype(float), da["pressure"].values.astype(float)
+        xb, yb = db["depth"].values.astype(float), db["pressure"].values.astype(float)
+    sel = (xa >= lo) & (xa <= hi)
+    if sel.sum() < 8:
+        return math.nan, math.nan
+    pa, pb = ya[sel], np.interp(xa[sel], xb, yb)
+    m = 0.5 * (pa.mean() + pb.mean())
+    d = pa - pb
+    return float(d.mean() / m), float(blocking_sem(d) / m)
 
 
 def _within(d, sd, tol):
@@ -112,9 +144,14 @@ def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
                 d, sd = _rel_diff(a["steady_mean_pressure"], a["steady_sem_pressure"],
                                   b["steady_mean_pressure"], b["steady_sem_pressure"]) \
                     if ok else (math.nan, math.nan)
-                hit = ok and _within(d, sd, bracket_tol)
+                # the same packing under both boundaries: compared record by record where
+                # both run files are at hand (the verdict then rests on the paired sigma)
+                dp, sdp = paired_rel_diff(a, b) if ok else (math.nan, math.nan)
+                hit = ok and (_within(dp, sdp, bracket_tol) if np.isfinite(dp)
+                              else _within(d, sd, bracket_tol))
                 checks.append(dict(kind="bracket", width=w, width_to=w, walls="both",
-                                   rel_diff=d, rel_diff_sigma=sd, converged=hit))
+                                   rel_diff=d, rel_diff_sigma=sd, paired_rel_diff=dp,
+                                   paired_rel_diff_sigma=sdp, converged=hit))
                 if hit and math.isnan(found):
                     found = w
             if i + 1 < len(widths):
@@ -132,7 +169,8 @@ def convergence(rows, study, bracket_tol=0.10, successive_tol=0.05):
                         d = sd = math.nan
                     hit = ok and _within(d, sd, successive_tol)
                     checks.append(dict(kind="successive", width=w, width_to=w2, walls=b,
-                                       rel_diff=d, rel_diff_sigma=sd, converged=hit))
+                                       rel_diff=d, rel_diff_sigma=sd, paired_rel_diff=math.nan,
+                                       paired_rel_diff_sigma=math.nan, converged=hit))
                     if hit and (math.isnan(found) or w < found):
                         found = w
         out[mode] = dict(converged_width=found, checks=checks)
@@ -373,6 +411,31 @@ def vertical_markdown(ds):
         ("steady (series, deeper)", lambda i: _steady_pair(ds, i)),
         ("largest overlap, deeper [R]", _text(ds, "vert_deep_max_overlap", "{:.2f}")),
         ("measure", _text(ds, "vert_measure"))])
+
+
+def checks_markdown(ds):
+    """The convergence checks as a markdown table (README): each bracket (both boundary types
+    at one width: the independent difference of the steady means and the record-by-record
+    one on the shared packing) and each pair of successive widths."""
+    if "check_kind" not in ds:
+        return ""
+
+    def pct(name):
+        def cell(i):
+            if name not in ds or not np.isfinite(float(ds[name][i])):
+                return "-"
+            return (f"{100 * float(ds[name][i]):+.1f} +/- "
+                    f"{100 * float(ds[name + '_sigma'][i]):.1f} %")
+        return cell
+    return _table(ds, "check", [
+        ("mode", _text(ds, "check_mode")), ("check", _text(ds, "check_kind")),
+        (f"width [{_unit(ds)}]", lambda i: f"{float(ds.check_width[i]):g}" + (
+            "" if float(ds.check_width_to[i]) == float(ds.check_width[i])
+            else f" -> {float(ds.check_width_to[i]):g}")),
+        ("walls", _text(ds, "check_walls")),
+        ("difference (independent)", pct("check_rel_diff")),
+        ("difference (paired, same packing)", pct("check_paired_rel_diff")),
+        ("converged", lambda i: "**yes**" if bool(ds.check_converged[i]) else "no")])
 
 
 def _steady_pair(ds, i):
