@@ -121,8 +121,10 @@ chamber_study:
       refinement_test: {width: 20, rref: [5], seeds: [0, 1], compaction: growth}
 analysis:
   force_ratios: [0.03, 6.8]
-  # Fig. 5a and the report draw on the stored chamber study (`snakemake -j2 chamber_study`)
-  chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5"]
+  # Fig. 5 (a) and (c) and the report draw on the stored chamber studies (`snakemake -j2
+  # chamber_study`)
+  chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
+                  "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:
   # its own target (`snakemake -j2 speed_vs_error`, about 40 minutes): the main job's
   # 60 minutes go to steady runs

@@ -108,8 +108,11 @@ def draw_series(ax, ds, mode, unit_label=True):
     cw = float(ds.attrs.get(f"converged_width_{mode}", math.nan))
     if math.isfinite(cw):
         ax.axvline(cw, color="0.3", lw=0.8, ls=":")
-        ax.text(cw, 0.97, f" converged: {cw:g} ${unit}$", transform=ax.get_xaxis_transform(),
-                va="top", fontsize=8)
+        # inside the axes: left of the line when it is the widest chamber
+        last = cw >= max(float(x) for x in ds["width"].values)
+        ax.text(cw, 0.97, f"converged: {cw:g} ${unit}$ " if last else f" converged: {cw:g} ${unit}$",
+                transform=ax.get_xaxis_transform(), va="top", ha="right" if last else "left",
+                fontsize=8)
     ax.set_xscale("log")
     ax.set_yscale("log")
     _plain_ticks(ax, sorted(set(ds["width"].values.astype(float).tolist())))
