@@ -433,7 +433,9 @@ def checks_markdown(ds):
             "" if float(ds.check_width_to[i]) == float(ds.check_width[i])
             else f" -> {float(ds.check_width_to[i]):g}")),
         ("walls", _text(ds, "check_walls")),
-        ("difference (independent)", pct("check_rel_diff")),
+        # bracket: the study's first wall type minus its second (chamber_study.walls order:
+        # fixed - lateral_servo); successive: the narrower width against the wider one
+        ("difference (independent; bracket: first - second walls)", pct("check_rel_diff")),
         ("difference (paired, same packing)", pct("check_paired_rel_diff")),
         ("converged", lambda i: "**yes**" if bool(ds.check_converged[i]) else "no")])
 
