@@ -2,7 +2,9 @@
 profile and the rules that refuse a lever setting, each against an independent computation."""
 
 import copy
+import glob
 import math
+import os
 
 import pytest
 import yaml
@@ -126,12 +128,12 @@ def test_bench_and_packing_names_follow_the_runs():
 
 
 def test_tip_depth_makes_the_chamber_studys_slab():
-    """chamber.tip_depth: the tip per_root D_root (or per_d50 D50 below ratio_split) under
-    the top, 1.25 x (travel + margin) above the bottom, as the chamber study's slabs."""
+    """chamber.tip_depth: the tip max(per_root D_root, per_d50 D50) under the top,
+    1.25 x (travel + margin) above the bottom, as the chamber study's slabs."""
     from rootsweep.plan import study_sample, tip_depth_for
     mt = CONFIG["penetration"]["max_travel"]
     p = SweepPlan(_profile(chamber__tip_depth={"per_root": 1.5, "per_d50": 5.0}))
-    for ratio, depth in ((6.8, 1.5 * 6.8e-3), (0.1, 5e-3)):
+    for ratio, depth in ((6.8, 1.5 * 6.8e-3), (0.1, 5e-3), (1.0, 5e-3), (15.0, 22.5e-3)):
         assert tip_depth_for(p.config, ratio) == pytest.approx(depth, rel=1e-12)
         h, tip = p.chamber_geometry(ratio, p.chamber_d50(ratio))
         assert h - tip == pytest.approx(depth, rel=1e-12)
@@ -142,3 +144,50 @@ def test_tip_depth_makes_the_chamber_studys_slab():
     assert tip_depth_for(CONFIG, 6.8) is None  # the default profile: the cube rule
     h, tip = SweepPlan(_profile()).chamber_geometry(6.8, 12.24)
     assert h - tip == pytest.approx(0.5 * 12.24e-3, rel=1e-12)
+
+
+def test_stored_runs_are_inputs_not_jobs(tmp_path):
+    """sweep.stored_runs: a run whose file name lies in the folder is read from there (the
+    converged profile's committed pieces); the others stay results/runs/ jobs; a point is
+    every seed and mode at its ratio, and a ratio outside the sweep is refused."""
+    stored = tmp_path / "converged" / "runs"
+    stored.mkdir(parents=True)
+    bench = tmp_path / "converged" / "benchmarks"
+    bench.mkdir()
+    p = SweepPlan(_profile(sweep__stored_runs=str(stored)))
+    before = p.sweep_runs()
+    assert all(r.startswith("results/runs/") for r in before)
+    name = os.path.basename(p.seed_run_path("growth", 6.8, 0))
+    (stored / name).write_bytes(b"")
+    (bench / name.replace(".h5", ".tsv")).write_text("s\n1\n")
+    p = SweepPlan(_profile(sweep__stored_runs=str(stored)))
+    after = p.sweep_runs()
+    assert after == [str(stored / name) if os.path.basename(r) == name else r for r in before]
+    assert sum(r.startswith(str(stored)) for r in after) == 1
+    assert str(stored / name) in p.sensitivity_velocity_runs()
+    names = p.all_benchmarks()
+    assert str(bench / name.replace(".h5", ".tsv")) in names
+    assert f"results/benchmarks/{name.replace('.h5', '.tsv')}" not in names
+    # its packing's benchmark was not stored: left out, not asked of a rule (the other runs
+    # at 6.8 still name the packing's results/benchmarks/ file)
+    assert not any(n.startswith(str(bench / "compact_intruder")) for n in names)
+    groups = p.point_pieces(0.1)
+    assert groups[0] == [("results/points/r0.1.md", str(stored.parent / "points" / "r0.1.md"))]
+    assert [g[0][1] for g in groups[1:]] == [str(stored / os.path.basename(r))
+                                             for r in p.point_runs(0.1)]
+    assert all(len(g) == 5 and g[0][0].startswith("results/runs/") for g in groups[1:])
+    point = p.point_runs(0.1)
+    assert len(point) == 2 * len(p.seeds) and all("_r0.1_" in r for r in point)
+    with pytest.raises(ValueError, match="not a ratio of sweep.ratios"):
+        p.point_runs(0.7)
+
+
+@pytest.mark.parametrize("profile", sorted(glob.glob("config/*.yaml")))
+def test_every_profile_validates_against_the_workflow_schema(profile):
+    """Each profile, merged onto config/config.yaml as `--configfile` does, passes the
+    Snakefile's schema (the default's two stored chamber studies once did not)."""
+    from snakemake.utils import update_config, validate
+    cfg = copy.deepcopy(CONFIG)
+    update_config(cfg, yaml.safe_load(open(profile)))
+    validate(cfg, "workflow/schemas/config.schema.yaml")
+    SweepPlan(cfg).sweep_runs()

@@ -73,3 +73,21 @@ rule sensitivity:
 rule sweep:
     input:
         sweep_runs(),
+
+
+rule point:
+    """One sweep point (every seed, growth and push) as its own target:
+    `snakemake -j2 results/points/r6.8.md --configfile config/converged.yaml`."""
+    input:
+        runs=lambda w: PLAN.point_runs(w.ratio),
+    output:
+        "results/points/r{ratio}.md",
+    log:
+        "results/logs/point_r{ratio}.log",
+    params:
+        steady=config.get("steady", {}),
+    threads: 1
+    conda:
+        "../envs/rootsweep.yaml"
+    script:
+        "../scripts/point.py"

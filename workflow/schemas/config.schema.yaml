@@ -29,7 +29,7 @@ properties:
       per_root: {type: number, exclusiveMinimum: 1, description: "D_chamber >= per_root x D_root (paper: 20)"}
       per_d50: {type: number, minimum: 3, description: "D_chamber >= per_d50 x D50 (paper: 136)"}
       tip_depth:
-        description: "the chamber study's slab for the sweep: the tip per_root D_root (D_root/D50 >= penetration.max_travel.ratio_split) or per_d50 D50 (below) under the top, the travel and its margin (x 1.25) below it; null: the paper's cube rule (the tip D_chamber / 2 below the top)"
+        description: "the chamber study's slab for the sweep: the tip max(per_root D_root, per_d50 D50) under the top, the travel and its margin (x 1.25) below it; null: the paper's cube rule (the tip D_chamber / 2 below the top)"
         type: [object, "null"]
         additionalProperties: false
         properties:
@@ -47,6 +47,7 @@ properties:
       seeds_below: {type: number, exclusiveMinimum: 0, description: "D_root/D50 below which a point is a seed ensemble (default 1)"}
       inertial_target: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "mass-scale each sweep run by the largest power of 2 (<= max_density_scale) keeping I = (v / D_root) D50 sqrt(s rho / p) at or below this; absent: penetration.density_scale"}
       max_density_scale: {type: number, minimum: 1, maximum: 1024}
+      stored_runs: {type: string, description: "a folder of committed run files (series only): a sweep run whose file name is there is read from there instead of being run (the converged profile's pieces)"}
     required: [ratios, push_ratios]
   steady:
     type: object
@@ -165,7 +166,7 @@ properties:
     additionalProperties: false
     properties:
       force_ratios: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "ratios of <F_tip>/<F_particles> (paper: 0.03, 6.8)"}
-      chamber_study: {type: array, maxItems: 1, items: {type: string}, description: "a stored chamber-study analysis file (e.g. docs/reproduction/chamber/analysis_ratio~6.8.h5) that Fig. 5a and the report draw on; [] for none"}
+      chamber_study: {type: array, items: {type: string}, description: "stored chamber-study analysis files (e.g. docs/reproduction/chamber/analysis_ratio~6.8.h5), one Fig. 5 panel each, that the report draws on; [] for none"}
     required: [force_ratios]
   speed_vs_error:
     type: object

@@ -81,3 +81,23 @@ def window_mean(path, start_depth, end_depth, variable="pressure"):
     if not sel.any():
         return math.nan, math.nan, 0
     return float(y[sel].mean()), blocking_sem(y[sel]), int(sel.sum())
+
+
+def point_markdown(paths, rule=None):
+    """One sweep point's runs as a markdown table: mode, packing seed, grains, travel, the
+    steady verdict with its mean (or why not), the largest overlap and the run's wall time."""
+    rows = ["| run | mode | seed | grains | travel [D_root] | steady | pressure [MPa] "
+            "| largest overlap [R] | wall [s] |", "|---|---|---|---|---|---|---|---|---|"]
+    for p in paths:
+        r = run_result(p, rule)
+        seed = r.get("seed", r.get("sample_seed", ""))
+        if r["steady"]:
+            verdict = "yes"
+            value = f"{r['steady_mean_pressure'] / 1e6:.4g} +/- {r['steady_sem_pressure'] / 1e6:.2g}"
+        else:
+            verdict = f"**no** ({r['steady_reason']})"
+            value = "-"
+        rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {r['mode']} | {seed} | "
+                    f"{int(r.get('particles', 0)):,} | {r['travel_D_root']:.3g} | {verdict} | "
+                    f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
+    return "\n".join(rows) + "\n"

@@ -27,17 +27,16 @@ LEVER_TOKEN = {"refinement": "pr", "active_zone": "az", "refinement+active_zone"
 
 def tip_depth_for(config, ratio):
     """The tip's depth below the top [m] of a sweep packing at this ratio, from
-    chamber.tip_depth: per_root D_root at or above penetration.max_travel.ratio_split (1),
-    per_d50 D50 below: the chamber study's slab (scenes/sample.py tall_chamber), whose height
-    only the travel, its margin and this depth set. None (no tip_depth): the paper's cube
-    rule, the tip D_chamber / 2 below the top."""
+    chamber.tip_depth: max(per_root D_root, per_d50 D50), the chamber rule's form (at
+    D_root/D50 = 1 a per_root-only slab would leave 1.5 grains above the tip): the chamber
+    study's slab (scenes/sample.py tall_chamber), whose height only the travel, its margin
+    and this depth set. None (no tip_depth): the paper's cube rule, the tip D_chamber / 2
+    below the top."""
     td = config["chamber"].get("tip_depth")
     if not td:
         return None
     d50 = float(config["sample"].get("D50", 0.001))
-    split = float((config["penetration"].get("max_travel") or {}).get("ratio_split", 1.0))
-    ratio = float(ratio)
-    return td["per_root"] * ratio * d50 if ratio >= split else td["per_d50"] * d50
+    return max(td["per_root"] * float(ratio), td["per_d50"]) * d50
 
 
 class SweepPlan:
@@ -67,6 +66,8 @@ class SweepPlan:
         self.step = STEP_TOKEN[pen.get("time_step") or config["sample"].get("time_step",
                                                                              "gershgorin")]
         sw = config["sweep"]
+        # committed run files (sweep.stored_runs): a run found there is an input, not a job
+        self.stored_runs = sw.get("stored_runs")
         self.seeds = [int(k) for k in sw.get("seeds", [0])]
         self.seeds_below = float(sw.get("seeds_below", 1.0))
         self.sens = config["sensitivity"]
@@ -144,12 +145,25 @@ class SweepPlan:
         lev = "" if int(seed) == 0 else f"sd{int(seed)}"
         return self.run_path(mode, ratio, mscale=self.density_scale_at(ratio), lev=lev, **kw)
 
+    def stored(self, path):
+        """The committed copy of a run (sweep.stored_runs/<its file name>) when there is
+        one, else the path itself: a stored run is read, never rerun."""
+        if self.stored_runs:
+            copy_ = os.path.join(self.stored_runs, os.path.basename(path))
+            if os.path.exists(copy_):
+                return copy_
+        return path
+
+    def is_stored(self, path):
+        return bool(self.stored_runs) and \
+            os.path.dirname(os.path.normpath(path)) == os.path.normpath(self.stored_runs)
+
     def sweep_table(self):
         """The sweep's runs as dicts (stage, mode, ratio, seed, path): growth at every sweep
         ratio, push at push_ratios, each over seeds_at(ratio)."""
         sw = self.config["sweep"]
         return [dict(stage=stage, mode=mode, ratio=float(r), seed=k,
-                     path=self.seed_run_path(mode, r, k))
+                     path=self.stored(self.seed_run_path(mode, r, k)))
                 for stage, mode, ratios in (("growth sweep", "growth", sw["ratios"]),
                                             ("push", "push", sw["push_ratios"]))
                 for r in ratios for k in self.seeds_at(r)]
@@ -161,12 +175,20 @@ class SweepPlan:
         """Fig. 5a: D_chamber = k D_root exactly (no D50 floor), k from
         sensitivity.chamber_per_root."""
         r = self.sens["ratio"]
-        return [self.run_path("growth", r, k * r, mscale=self.density_scale_at(r))
+        return [self.stored(self.run_path("growth", r, k * r, mscale=self.density_scale_at(r)))
                 for k in self.sens["chamber_per_root"]]
 
     def sensitivity_velocity_runs(self):
-        return [self.run_path("growth", self.sens["ratio"], velocity=v)
+        return [self.stored(self.run_path("growth", self.sens["ratio"], velocity=v))
                 for v in self.sens["velocities"]]
+
+    def point_runs(self, ratio):
+        """The sweep's runs at one ratio (every seed, growth and push): one point's target."""
+        runs = [e["path"] for e in self.sweep_table() if e["ratio"] == float(ratio)]
+        if not runs:
+            raise ValueError(f"point r{ratio}: not a ratio of sweep.ratios "
+                             f"{self.config['sweep']['ratios']}")
+        return runs
 
     # ---- triaxial tests
     @staticmethod
@@ -302,6 +324,30 @@ class SweepPlan:
                 unique.append(e)
         return unique, refused
 
+    def point_pieces(self, ratio):
+        """One point's files for sweep.stored_runs, as groups of (produced file, committed
+        copy) pairs: first the point's table (results/points/r<ratio>.md), then per run its
+        run file, job benchmark and log and its packing's compaction benchmark and log, each
+        under the stored folder's parent (points/, runs/, benchmarks/, logs/)."""
+        if not self.stored_runs:
+            raise ValueError("sweep.stored_runs is not set: no folder to store a point in")
+        top = os.path.dirname(os.path.normpath(self.stored_runs))
+        groups = [[(f"results/points/r{fmt(ratio)}.md",
+                    os.path.join(top, "points", f"r{fmt(ratio)}.md"))]]
+        for e in self.sweep_table():
+            if e["ratio"] != float(ratio):
+                continue
+            run = self.seed_run_path(e["mode"], e["ratio"], e["seed"])
+            stem = os.path.splitext(os.path.basename(run))[0]
+            pack = stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_sd", "_seed")
+            group = [(run, os.path.join(self.stored_runs, os.path.basename(run)))]
+            for kind, name in (("benchmarks", f"{stem}.tsv"), ("logs", f"{stem}.log"),
+                               ("benchmarks", f"compact_intruder_{pack}.tsv"),
+                               ("logs", f"compact_intruder_{pack}.log")):
+                group.append((f"results/{kind}/{name}", os.path.join(top, kind, name)))
+            groups.append(group)
+        return groups
+
     # ---- the report's speed table
     def all_benchmarks(self):
         """Snakemake benchmark TSVs of every simulation in the main DAG."""
@@ -309,11 +355,21 @@ class SweepPlan:
             self.sensitivity_velocity_runs()
         if self.sve_in_main:
             runs += [e["path"] for e in self.sve_settings()[0]]
-        stems = {os.path.splitext(os.path.basename(r))[0] for r in runs}
-        names = sorted(f"results/benchmarks/{s}.tsv" for s in stems)
-        packs = sorted({s.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr")
-                        .replace("_az", "").replace("_sd", "_seed") for s in stems})
-        names += [f"results/benchmarks/compact_intruder_{p}.tsv" for p in packs]
+        # a stored run's benchmarks lie beside its folder (<stored_runs>/../benchmarks), when
+        # they were committed with it
+        names = set()
+        for r in runs:
+            stem = os.path.splitext(os.path.basename(r))[0]
+            pack = stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr") \
+                .replace("_az", "").replace("_sd", "_seed")
+            folder = "results/benchmarks"
+            if self.is_stored(r):
+                folder = os.path.join(os.path.dirname(os.path.normpath(self.stored_runs)),
+                                      "benchmarks")
+            for n in (f"{folder}/{stem}.tsv", f"{folder}/compact_intruder_{pack}.tsv"):
+                if not self.is_stored(r) or os.path.exists(n):
+                    names.add(n)
+        names = sorted(names)
         cd = fmt(self.config["triaxial"]["chamber_per_d50"])
         names += [f"results/benchmarks/compact_plain_c{cd}.tsv",
                   f"results/benchmarks/triaxial_c{cd}.tsv", "results/benchmarks/numba_warm.tsv"]

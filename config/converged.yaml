@@ -1,0 +1,77 @@
+# Converged profile (`snakemake -j2 --configfile config/converged.yaml`): the chamber rule the
+# chamber study found, applied to the sweep. D_chamber = max(20 D_root, 136 D50) (the paper's
+# sizes: at D_root/D50 = 0.1 the two boundary types agree at 136 D50, +2.6 +/- 1.6 % on one
+# packing; at 6.8 they close to 12 % at 20 D_root), in the study's slabs (the tip
+# max(1.5 D_root, 5 D50) below the top, the top held at the sample pressure), refined with
+# R_ref = max(1 D_root, 5 D50) (the cheapest R_ref inside the seed spread, at both ratios),
+# every packing compacted by radius growth. README, "The converged profile".
+#
+# The whole profile costs more than one working session (`rootsweep estimate --config
+# config/converged.yaml`): every sweep point is its own target, `snakemake -j2 --configfile
+# config/converged.yaml point_r<ratio>` (under 90 minutes each, ratio 15 excepted), and its run
+# files are committed under docs/reproduction/converged/runs/ (series only); the analysis takes
+# a run from there when it is stored (sweep.stored_runs), so the profile is assembled from
+# committed pieces and only the missing points run.
+threads: 2
+sample:
+  D50: 0.001
+  porosity: 0.41
+  porosity_tol: 0.03
+  time_step: spectral
+  safety: 0.8
+  triaxial: {time_step: spectral, safety: 0.8}
+  compaction: {method: growth}
+  # the chamber study's refinement (scenes/refinement.py): R_ref = max(1 D_root, 5 D50), then
+  # shells 1.5x coarser out to 3 D50 grains
+  refinement: {per_root: 1.0, per_d50: 5.0, factor: 1.5, max_scale: 3.0, layers: 4}
+chamber:
+  per_root: 20
+  per_d50: 136
+  tip_depth: {per_root: 1.5, per_d50: 5.0}
+penetration:
+  # constant-stress side walls at the sample pressure, base fixed, top held (BC1-like): at
+  # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,
+  # and the bound that reaches a steady pressure (README, "Chamber convergence")
+  walls: lateral_servo
+  velocity: 1.0
+  record_every: 100
+  time_step: spectral
+  safety: 0.8
+  max_overlap: 0.75
+  # 3 D_root of travel (the pressure at 6.8 still rises 5 % per 0.75 D_root after 1.25 D_root
+  # in the study's slabs) and 3 D_root of soil left below the tip (the base's share fell from
+  # +26 % to +5 % at 20 D_root going from 0.75 to 3 D_root); 30 D50 / 3 D50 below D_root/D50 = 1
+  max_travel: {per_root: 3.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0}
+  stop: {check_every: 10, min_travel_d50: 15.0}
+sweep:
+  ratios: [0.03, 0.1, 0.3, 1.0, 2.6, 6.8, 15.0]
+  push_ratios: [0.1, 6.8]
+  seeds: [0, 1, 2]
+  stored_runs: docs/reproduction/converged/runs
+steady:
+  min_travel_root: 1.0
+  min_travel_d50: 15.0
+  alpha: 0.05
+  trend_tol: 0.05
+# the chamber and velocity sensitivity is the chamber study (docs/reproduction/chamber/):
+# one chamber and one velocity here, the sweep's own 6.8 run
+sensitivity:
+  ratio: 6.8
+  chamber_per_root: [20]
+  velocities: [1.0]
+triaxial:
+  chamber_per_d50: 12
+  periodic_grains: 8000
+analysis:
+  force_ratios: [0.03, 6.8]
+  chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
+                  "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
+speed_vs_error:
+  in_main: false
+  ratios: [0.1, 6.8]
+  chain_min_ratio: 1.0
+  reference: {safety: 0.25, velocity: 0.5, density_scale: 1.0, representation: analytic}
+  levers:
+    safety: [0.8]
+  refinement: {per_root: 1.0, per_d50: 3.0, factor: 1.5, max_scale: 3.0, layers: 4}
+  active_zone: {per_root: 1.5, per_d50: 4.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}
