@@ -41,7 +41,7 @@ def test_levers_lower_the_paper_profiles_cost():
     plain = sum(r[3] for r in estimate(cfg))
     with_levers = sum(r[3] for r in estimate(cfg, levers=True))
     assert with_levers < 0.2 * plain
-    assert plain == pytest.approx(5275, rel=0.02)  # the figure quoted in the README
+    assert plain == pytest.approx(5149, rel=0.02)  # the figure quoted in the README
 
 
 def test_a_refined_grown_slab_profile_is_estimated_as_laid_out():

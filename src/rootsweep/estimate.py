@@ -170,19 +170,23 @@ def seeds(ratio, cfg):
 
 def estimate(cfg, rate=2.0e6, levers=False):
     """Rows (stage, what, grains, core-hours) for a workflow config (levers: with the
-    profile's particle refinement and active zone)."""
-    c = cfg["chamber"]
+    profile's particle refinement and active zone). The chamber of a ratio is the plan's
+    (plan.sweep.chamber_d50); a sensitivity run that is one of the sweep's growth
+    runs (same ratio, chamber and velocity) is counted once, in the sweep."""
+    from .plan.sweep import chamber_d50
 
-    def cd(ratio, k=None):
-        return max((c["per_root"] if k is None else k) * ratio, c["per_d50"])
+    def cd(ratio):
+        return chamber_d50(cfg, ratio)
 
     v0 = cfg["penetration"].get("velocity", 1.0)
     rows = []
     packs = {}
+    growth = set()  # (ratio, chamber, velocity) of the sweep's growth runs
     for r in cfg["sweep"]["ratios"]:
         k = seeds(r, cfg)
         n, ch, comp = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
         packs[(r, cd(r))] = (n, k * comp)
+        growth.add((float(r), float(cd(r)), float(v0)))
         rows.append(("growth sweep", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
                      n, k * ch))
     for r in cfg["sweep"]["push_ratios"]:
@@ -191,12 +195,17 @@ def estimate(cfg, rate=2.0e6, levers=False):
         rows.append(("push", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
                      n, k * ch))
     s = cfg["sensitivity"]
+    r = float(s["ratio"])
     for k in s["chamber_per_root"]:
-        n, ch, comp = run_cost(s["ratio"], k * s["ratio"], cfg, v0, rate, levers=levers)
-        packs[(s["ratio"], k * s["ratio"])] = (n, comp)
+        if (r, float(k * r), float(v0)) in growth:
+            continue
+        n, ch, comp = run_cost(r, k * r, cfg, v0, rate, levers=levers)
+        packs[(r, k * r)] = (n, comp)
         rows.append(("sensitivity: chamber", f"D_chamber/D_root = {k:g}", n, ch))
     for v in s["velocities"]:
-        n, ch, _ = run_cost(s["ratio"], cd(s["ratio"]), cfg, v, rate, levers=levers, scale=1.0)
+        if (r, float(cd(r)), float(v)) in growth:
+            continue
+        n, ch, _ = run_cost(r, cd(r), cfg, v, rate, levers=levers, scale=1.0)
         rows.append(("sensitivity: velocity", f"v = {v:g} m/s", n, ch))
     for (r, cdd), (n, comp) in sorted(packs.items()):
         rows.append(("compaction", f"D_root/D50 = {r:g}, D_chamber/D50 = {cdd:.4g}", n, comp))

@@ -39,6 +39,13 @@ def tip_depth_for(config, ratio):
     return max(td["per_root"] * float(ratio), td["per_d50"]) * d50
 
 
+def chamber_d50(config, ratio, per_root=None):
+    """D_chamber / D50 for a ratio: max(per_root x D_root, per_d50 x D50) (paper: 20, 136)."""
+    c = config["chamber"]
+    k = c["per_root"] if per_root is None else per_root
+    return max(k * float(ratio), c["per_d50"])
+
+
 class SweepPlan:
     """The runs of one workflow profile (a config mapping, as Snakemake loads it)."""
 
@@ -79,10 +86,7 @@ class SweepPlan:
 
     # ---- packings
     def chamber_d50(self, ratio, per_root=None):
-        """D_chamber / D50 for a ratio: max(per_root x D_root, per_d50 x D50) (paper: 20, 136)."""
-        c = self.config["chamber"]
-        k = c["per_root"] if per_root is None else per_root
-        return max(k * float(ratio), c["per_d50"])
+        return chamber_d50(self.config, ratio, per_root)
 
     @staticmethod
     def packing_path(ratio, cd50):
