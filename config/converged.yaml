@@ -64,6 +64,9 @@ triaxial:
   periodic_grains: 8000
 analysis:
   force_ratios: [0.03, 6.8]
+  # stored_report's pile-line angle: the periodic cell of these grains at porosity 0.41
+  # (`snakemake -j2 triaxial_sizes`, committed)
+  stored_triaxial: docs/reproduction/triaxial_sizes/tests/periodic_n8000_p0.41_s0.h5
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

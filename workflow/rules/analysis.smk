@@ -108,3 +108,35 @@ rule triaxial_sizes_analysis:
 rule triaxial_sizes:
     input:
         rules.triaxial_sizes_analysis.output,
+
+
+# ---- the committed pieces of a profile with sweep.stored_runs (config/converged.yaml)
+
+
+rule stored_report:
+    """Analysis, figures and report of the runs stored so far under sweep.stored_runs
+    (`snakemake -j1 stored_report --configfile config/converged.yaml`): no simulation."""
+    input:
+        runs=[r for r in sweep_runs() if PLAN.is_stored(r)],
+        bench=[b for b in all_benchmarks(None) if not b.startswith("results/")],
+        chamber_study=config["analysis"].get("chamber_study", []),
+        # the pile line's friction angle: a stored periodic-cell test of the same grains
+        triaxial=config["analysis"].get("stored_triaxial", []),
+    output:
+        sweep="results/stored/sweep.h5",
+        figures=directory("results/stored/figures"),
+        report="results/stored/report.md",
+    log:
+        "results/logs/stored_report.log",
+    params:
+        reduction_ratios=config["sweep"]["push_ratios"],
+        force_ratios=config["analysis"]["force_ratios"],
+        steady=config.get("steady", {}),
+        fig8_ratios=config["sweep"]["push_ratios"],
+    threads: 1
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=1000,
+    script:
+        "../scripts/stored_report.py"
