@@ -414,3 +414,19 @@ def test_shaft_force_gradient_of_a_push_run(tmp_path):
     assert r["shaft_force_gradient_se"] < 1e-6 * k
     g = summary.read_run_attrs(write_run(tmp_path / "g.h5", "growth", 0.1, 2.0))
     assert math.isnan(g["shaft_force_gradient"])
+
+
+def test_point_table_gives_each_runs_verdict(tmp_path):
+    """results/points/r<ratio>.md: one row per run, a steady run with its mean, a ramp
+    marked not steady with its trend and window mean."""
+    import math
+    from rootsweep.analysis.runs import point_markdown
+    ok = write_run(tmp_path / "ok.h5", "growth", 6.8, 2.0, run_seed=0)
+    ramp = write_run(tmp_path / "ramp.h5", "push", 6.8, 3.0, ramp=0.6, run_seed=1)
+    rows = point_markdown([ok, ramp]).strip().splitlines()
+    assert len(rows) == 4
+    area = math.pi * 6.8e-3 ** 2 / 4  # write_run's D50 = 1 mm
+    assert "| ok.h5 | growth |" in rows[2] and "| yes |" in rows[2]
+    assert f"{2.0 / area / 1e6:.4g} +/-" in rows[2]
+    assert "| ramp.h5 | push |" in rows[3] and "**no** (trend +" in rows[3]
+    assert "over the window)" in rows[3]

@@ -95,8 +95,12 @@ def point_markdown(paths, rule=None):
             verdict = "yes"
             value = f"{r['steady_mean_pressure'] / 1e6:.4g} +/- {r['steady_sem_pressure'] / 1e6:.2g}"
         else:
-            verdict = f"**no** ({r['steady_reason']})"
-            value = "-"
+            trend = r["steady_trend"]
+            verdict = f"**no** ({r['steady_reason']}" + \
+                (f" {trend:+.1%} over {r['window_D_root']:.3g} D_root" if math.isfinite(trend)
+                 else "") + ")"
+            value = (f"({r['steady_mean_pressure'] / 1e6:.4g} over the window)"
+                     if math.isfinite(r["steady_mean_pressure"]) else "-")
         rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {r['mode']} | {seed} | "
                     f"{int(r.get('particles', 0)):,} | {r['travel_D_root']:.3g} | {verdict} | "
                     f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
