@@ -44,7 +44,9 @@ penetration:
   max_travel: {per_root: 3.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0}
   stop: {check_every: 10, min_travel_d50: 15.0}
 sweep:
-  ratios: [0.03, 0.1, 0.3, 1.0, 2.6, 6.8, 15.0]
+  # 1.5 and 4.5 beside the issue's list: three or more points on each side of 1 for the slopes
+  # (1 itself belongs to neither regime)
+  ratios: [0.03, 0.1, 0.3, 1.0, 1.5, 2.6, 4.5, 6.8, 15.0]
   push_ratios: [0.1, 6.8]
   seeds: [0, 1, 2]
   stored_runs: docs/reproduction/converged/runs
