@@ -41,8 +41,13 @@ penetration:
   # 3 D_root of travel (the pressure at 6.8 still rises 5 % per 0.75 D_root after 1.25 D_root
   # in the study's slabs) and 3 D_root of soil left below the tip (the base's share fell from
   # +26 % to +5 % at 20 D_root going from 0.75 to 3 D_root); 30 D50 / 3 D50 below D_root/D50 = 1
-  max_travel: {per_root: 3.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0}
-  stop: {check_every: 10, min_travel_d50: 15.0}
+  # ratio_split 3 (the default profile: 1): below D_root/D50 = 3 the travel, its margin and
+  # the steady window are in D50, since the tip's fluctuations are set by the grains: at 1 a
+  # 1 D_root window is one grain (measured: a run "steady" over 1 D50 with a +41 % trend,
+  # one grain passing the tip)
+  max_travel: {per_root: 3.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0,
+               ratio_split: 3.0}
+  stop: {check_every: 10, min_travel_d50: 15.0, ratio_split: 3.0}
 sweep:
   # 1.5 and 4.5 beside the issue's list: three or more points on each side of 1 for the slopes
   # (1 itself belongs to neither regime)
@@ -51,6 +56,7 @@ sweep:
   seeds: [0, 1, 2]
   stored_runs: docs/reproduction/converged/runs
 steady:
+  ratio_split: 3.0
   min_travel_root: 1.0
   min_travel_d50: 15.0
   alpha: 0.05
