@@ -39,6 +39,14 @@ def tip_depth_for(config, ratio):
     return max(td["per_root"] * float(ratio), td["per_d50"]) * d50
 
 
+def packing_stem(run_stem):
+    """The packing's name part (``r<ratio>_c<cd50>[_pr|_seed<k>]``) of a run file's stem: the
+    run's packing is results/packings/intruder_<it>.h5 (the active zone runs on the plain or
+    refined packing)."""
+    return run_stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr") \
+        .replace("_az", "").replace("_sd", "_seed")
+
+
 def chamber_d50(config, ratio, per_root=None):
     """D_chamber / D50 for a ratio: max(per_root x D_root, per_d50 x D50) (paper: 20, 136)."""
     c = config["chamber"]
@@ -343,7 +351,7 @@ class SweepPlan:
                 continue
             run = self.seed_run_path(e["mode"], e["ratio"], e["seed"])
             stem = os.path.splitext(os.path.basename(run))[0]
-            pack = stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_sd", "_seed")
+            pack = packing_stem(stem)
             group = [(run, os.path.join(self.stored_runs, os.path.basename(run)))]
             for kind, name in (("benchmarks", f"{stem}.tsv"), ("logs", f"{stem}.log"),
                                ("benchmarks", f"compact_intruder_{pack}.tsv"),
@@ -364,8 +372,7 @@ class SweepPlan:
         names = set()
         for r in runs:
             stem = os.path.splitext(os.path.basename(r))[0]
-            pack = stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr") \
-                .replace("_az", "").replace("_sd", "_seed")
+            pack = packing_stem(stem)
             folder = "results/benchmarks"
             if self.is_stored(r):
                 folder = os.path.join(os.path.dirname(os.path.normpath(self.stored_runs)),
