@@ -27,6 +27,13 @@ def main(argv):
     cfg = yaml.safe_load(open("config/config.yaml"))
     update_config(cfg, yaml.safe_load(open(argv[0])))
     plan = SweepPlan(copy.deepcopy(cfg))
+    allowed = cfg["sweep"]["ratios"]
+    for ratio in argv[1:]:
+        try:
+            plan.point_runs(float(ratio))
+        except ValueError:
+            sys.exit(f"store_point: ratio {ratio!r} is not one of sweep.ratios {allowed} "
+                     f"of {argv[0]}: nothing stored")
     for ratio in argv[1:]:
         table, *runs = plan.point_pieces(float(ratio))
         # a run is stored with all its pieces or not at all; the point's table once every
