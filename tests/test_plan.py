@@ -191,3 +191,34 @@ def test_every_profile_validates_against_the_workflow_schema(profile):
     update_config(cfg, yaml.safe_load(open(profile)))
     validate(cfg, "workflow/schemas/config.schema.yaml")
     SweepPlan(cfg).sweep_runs()
+
+
+def test_quarter_chamber_runs_and_their_packings(tmp_path):
+    """chamber.quarter: from from_ratio on every sweep run is a quarter chamber's (lev q, its
+    packing intruder_r<ratio>_c<cd50>_q.h5 with sample.sector = quarter), the ratios below
+    stay full; test_ratios add a quarter growth run to their point beside the full runs; a
+    quarter ratio inside the seed ensemble is refused."""
+    from rootsweep.plan import sector_for
+    from rootsweep.plan.sweep import packing_stem
+    q = {"from_ratio": 10.0, "test_ratios": [6.8]}
+    p = SweepPlan(_profile(chamber__quarter=q, chamber__per_root=20, chamber__per_d50=136,
+                           sweep__ratios=[0.1, 6.8, 15.0], sweep__push_ratios=[0.1, 6.8],
+                           sweep__stored_runs=str(tmp_path / "runs")))
+    assert [sector_for(p.config, r) for r in (0.1, 6.8, 10.0, 15.0)] == \
+        ["full", "full", "quarter", "quarter"]
+    run15 = p.seed_run_path("growth", 15.0, 0)
+    assert "_r15_c300_q_v" in run15
+    stem = os.path.basename(run15)[:-3]
+    assert packing_stem(stem) == "r15_c300_q"
+    assert "_q_" not in p.seed_run_path("growth", 6.8, 0)
+    point = p.point_runs(6.8)
+    assert len(point) == 3 and sum("_q_" in r for r in point) == 1
+    assert [r for r in point if "_q_" in r] == p.sector_test_runs(6.8)
+    assert all("_q_" not in r for r in p.sweep_runs() if "_r6.8_" in r)  # not in the sweep
+    pieces = p.point_pieces(6.8)
+    assert any(g[0][0] == p.sector_test_runs(6.8)[0] for g in pieces[1:])
+    assert any(n.endswith("compact_intruder_r6.8_c136_q.tsv") for g in pieces for _, n in g)
+    smp = p.intruder_sample(15.0, 300, sector="quarter")
+    assert smp["sector"] == "quarter" and "sector" not in p.intruder_sample(15.0, 300)
+    with pytest.raises(ValueError, match="quarter, which has seed 0 only"):
+        SweepPlan(_profile(chamber__quarter={"from_ratio": 0.1})).seed_run_path("growth", 0.1, 1)

@@ -77,6 +77,7 @@ def _compact(args):
     attrs["D_chamber"] = smp["D_chamber"]
     attrs["H_chamber"] = float(smp.get("H_chamber") or smp["D_chamber"])
     attrs["compaction_method"] = smp["compaction"].get("method", "walls")
+    attrs["sector"] = smp.get("sector", "full")
     core = ""
     if smp.get("refinement"):
         from .scenes.sample import refined_core
@@ -272,7 +273,7 @@ def _penetrate(args):
                   pen["density_scale"], pen["inertial_bound"], pen["active_zone"],
                   stop_rule=rule, check_every=check_every, time_step=pen["time_step"],
                   checkpoint=ckpt, checkpoint_every=pen["checkpoint_every"],
-                  checkpoint_key=key)
+                  checkpoint_key=key, sector=cfg["sample"].get("sector", "full"))
     bar.close()
     s = r["system"]
     if r["resumed"]:
@@ -285,7 +286,8 @@ def _penetrate(args):
                       "axial force of the grains on the tip, mean over the record interval"}),
         "shaft_force": ("time", rec["shaft_force"], {"units": "N"}),
         "pressure": ("time", r["pressure"], {"units": "Pa", "long_name":
-                     "growth: tip force / area; push: (tip + shaft) / area"}),
+                     "growth: tip force / area; push: (tip + shaft) / area (a quarter "
+                     "chamber: its forces over a quarter of the area)"}),
         "tip_pressure": ("time", r["tip_pressure"], {"units": "Pa"}),
         "total_pressure": ("time", r["total_pressure"], {"units": "Pa"}),
         "tip_contacts": ("time", rec["tip_contacts"], {"units": "1"}),
@@ -312,7 +314,7 @@ def _penetrate(args):
         stop_reason=r["stop_reason"], max_travel=r["max_travel"],
         tip_start_gap=r["tip_start_gap"],
         particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
-        dt=s.dt, walls=pen["walls"], chain_spacing=pen["chain_spacing"],
+        dt=s.dt, walls=pen["walls"], sector=r["sector"], chain_spacing=pen["chain_spacing"],
         safety=r["safety"], time_step=s.time_step, density_scale=r["density_scale"],
         active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
         refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)

@@ -3,7 +3,8 @@
 grains  = (D_chamber^2 H_chamber - intruder volume inside) (1 - porosity) / mean grain volume,
           H_chamber from penetration.max_travel and chamber.tip_depth (scenes/sample.py
           tall_chamber; the cube without them); with sample.refinement the refined
-          packing's count in that chamber (shell by shell)
+          packing's count in that chamber (shell by shell); a quarter of it from
+          chamber.quarter.from_ratio on
 steps   = compaction steps (measured on the default profile's packings, per grain count
           independent to first order; radius growth: GROWTH_COMPACTION_STEPS) + penetration steps travel / (v dt sqrt(s)), the
           travel the profile's limit (max_travel: an upper bound, runs stop once steady; or
@@ -90,12 +91,16 @@ def sample_refined_grains(ratio, cd50, cfg):
     d50 = cfg["sample"].get("D50", 0.001)
     width, height, tip = geometry(ratio, cd50, d50, cfg["penetration"].get("max_travel"),
                                   tip_depth_for(cfg, ratio))
+    from .plan.sweep import sector_for
+    from .sector import sector_fraction
+    sector = sector_for(cfg, ratio)
     smp = dict(cfg["sample"], D_chamber=width, H_chamber=height,
-               intruder={"ratio": ratio, "tip_height": tip})
+               intruder={"ratio": ratio, "tip_height": tip}, sector=sector)
     smp = validate({"sample": smp})["sample"]
     if refinement_radius(smp["refinement"], ratio * d50, d50) >= 0.5 * width:
         return None
-    return float(refined_counts(smp, intruder_volume(ratio * d50, height - tip))[2].sum())
+    return float(refined_counts(smp, sector_fraction(sector) *
+                                intruder_volume(ratio * d50, height - tip))[2].sum())
 
 
 def compaction_steps(cfg):
@@ -146,8 +151,11 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
     from .plan.sweep import tip_depth_for
     smp = cfg["sample"]
     d50 = smp.get("D50", 0.001)
+    from .plan.sweep import sector_for
+    from .sector import sector_fraction
     n = grains(ratio, cd50, d50, smp.get("porosity", 0.39), smp.get("psd", {}).get("spread", 0.3),
-               cfg["penetration"].get("max_travel"), tip_depth_for(cfg, ratio))
+               cfg["penetration"].get("max_travel"), tip_depth_for(cfg, ratio)) * \
+        sector_fraction(sector_for(cfg, ratio))  # chamber.quarter: a quarter of the grains
     if smp.get("refinement"):  # the profile's packings are refined themselves
         nr = sample_refined_grains(ratio, cd50, cfg)
         n = n if nr is None else nr
@@ -194,6 +202,12 @@ def estimate(cfg, rate=2.0e6, levers=False):
         n, ch, _ = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
         rows.append(("push", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
                      n, k * ch))
+    for r in (cfg["chamber"].get("quarter") or {}).get("test_ratios", []):
+        # the quarter beside the full chamber (chamber.quarter.test_ratios): a quarter of
+        # the full chamber's grains, packing and growth run
+        n, ch, comp = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
+        rows.append(("quarter test", f"D_root/D50 = {r:g} (growth, its own packing)",
+                     0.25 * n, 0.25 * (ch + comp)))
     s = cfg["sensitivity"]
     r = float(s["ratio"])
     for k in s["chamber_per_root"]:

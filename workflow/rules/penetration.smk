@@ -31,18 +31,20 @@ rule penetrate:
 
 rule penetrate_levers:
     """Runs with the scale levers of speed_vs_error: lev = pr (refined packing), az (active
-    zone: speed_vs_error.active_zone), praz (both) or sd<k> (the packing of seed k)."""
+    zone: speed_vs_error.active_zone), praz (both), sd<k> (the packing of seed k) or q (the
+    quarter chamber's packing: chamber.quarter)."""
     input:
         packing=lambda w: (f"results/packings/intruder_r{w.ratio}_c{w.cd50}"
                            + (f"_{w.lev.replace('sd', 'seed')}" if w.lev.startswith("sd")
-                              else "_pr" if "pr" in w.lev else "") + ".h5"),
+                              else "_pr" if "pr" in w.lev else "_q" if w.lev == "q"
+                              else "") + ".h5"),
     output:
         "results/runs/{mode}_r{ratio}_c{cd50}_{lev}_v{velocity}_{rep}_{step}{safety}_m{mscale}.h5",
     wildcard_constraints:
         mode="growth|push",
         rep="analytic|sphere_chain",
         cd50=r"[0-9.]+",
-        lev="pr|az|praz|sd[0-9]+",
+        lev="pr|az|praz|q|sd[0-9]+",
         step="s|sp",
         safety=r"[0-9.]+",
     log:

@@ -48,6 +48,30 @@ rule compact_intruder_refined:
         "../scripts/compact.py"
 
 
+rule compact_intruder_quarter:
+    """The quarter x >= 0, y >= 0 of the packing about the intruder axis (sample.sector =
+    quarter: its x_min and y_min walls the symmetry planes; chamber.quarter)."""
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/packings/intruder_r{ratio}_c{cd50}_q.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
+    log:
+        "results/logs/compact_intruder_r{ratio}_c{cd50}_q.log",
+    benchmark:
+        "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_q.tsv"
+    params:
+        sample=lambda w: intruder_sample(w.ratio, w.cd50, sector="quarter"),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=2000,
+    script:
+        "../scripts/compact.py"
+
+
 rule compact_intruder_seed:
     """The same packing from another random cloud (sample.seed = {seed}): the spread between
     realizations, the noise floor of every lever that changes the packing."""

@@ -36,6 +36,13 @@ properties:
           per_root: {type: number, exclusiveMinimum: 0, maximum: 100}
           per_d50: {type: number, exclusiveMinimum: 0, maximum: 1000}
         required: [per_root, per_d50]
+      quarter:
+        description: "the quarter chamber (sample.sector = quarter: a 90-degree sector about the axis, its two cut planes rigid frictionless walls; a quarter of the grains): from_ratio, the sweep ratios from which every run is a quarter's (their seed 0 only); test_ratios, ratios whose point also runs a quarter growth run beside the full one (the quarter's error, measured)"
+        type: [object, "null"]
+        additionalProperties: false
+        properties:
+          from_ratio: {type: [number, "null"], exclusiveMinimum: 0}
+          test_ratios: {type: array, items: {type: number, exclusiveMinimum: 0}}
     required: [per_root, per_d50]
   sweep:
     type: object

@@ -25,6 +25,7 @@ import numpy as np
 import xarray as xr
 
 from .. import store
+from ..sector import sector_fraction
 from .steady_state import SteadyRule, blocking_sem, steady_test, trend_test
 
 MODES = ("growth", "push")
@@ -67,7 +68,11 @@ def run_result(path, rule=None):
         travel_D50=float(depth[-1]) / d50)
     g = trend_test(depth, shaft, rule.batches) if attrs["mode"] == "push" \
         and shaft is not None else dict(slope=math.nan, slope_se=math.nan)
-    attrs.update(shaft_force_gradient=g["slope"], shaft_force_gradient_se=g["slope_se"])
+    # a quarter chamber's shaft is a quarter of the body's (the pressure already divides by
+    # the quarter's area): the gradient of the whole shaft
+    whole = 1.0 / sector_fraction(attrs.get("sector", "full"))
+    attrs.update(shaft_force_gradient=g["slope"] * whole,
+                 shaft_force_gradient_se=g["slope_se"] * whole)
     return attrs
 
 
@@ -101,7 +106,8 @@ def point_markdown(paths, rule=None):
                  else "") + ")"
             value = (f"({r['steady_mean_pressure'] / 1e6:.4g} over the window)"
                      if math.isfinite(r["steady_mean_pressure"]) else "-")
-        rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {r['mode']} | {seed} | "
+        mode = r["mode"] + (f" ({r['sector']})" if r.get("sector", "full") != "full" else "")
+        rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {mode} | {seed} | "
                     f"{int(r.get('particles', 0)):,} | {r['travel_D_root']:.3g} | {verdict} | "
                     f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
     return "\n".join(rows) + "\n"

@@ -8,7 +8,7 @@ exactly), so a run is found by its values and runs with the value its name says:
 ``results/runs/<mode>_r<ratio>_c<D_chamber/D50>[_<lev>]_v<velocity>_<representation>_<step><safety>_m<density scale>.h5``
 
 lev: ``pr`` refined packing, ``az`` active zone, ``praz`` both, ``sd<k>`` the packing of seed
-k; step: ``s`` = safety x the Gershgorin bound, ``sp`` = safety x the spectral critical step.
+k, ``q`` the quarter chamber (sample.sector = quarter; chamber.quarter); step: ``s`` = safety x the Gershgorin bound, ``sp`` = safety x the spectral critical step.
 """
 
 import copy
@@ -37,6 +37,14 @@ def tip_depth_for(config, ratio):
         return None
     d50 = float(config["sample"].get("D50", 0.001))
     return max(td["per_root"] * float(ratio), td["per_d50"]) * d50
+
+
+def sector_for(config, ratio):
+    """The sweep's sector at a ratio: 'quarter' from chamber.quarter.from_ratio on, else
+    'full'."""
+    q = config["chamber"].get("quarter") or {}
+    start = q.get("from_ratio")
+    return "quarter" if start is not None and float(ratio) >= float(start) else "full"
 
 
 def packing_stem(run_stem):
@@ -108,11 +116,13 @@ class SweepPlan:
                             self.config["penetration"].get("max_travel"),
                             tip_depth=tip_depth_for(self.config, ratio))
 
-    def intruder_sample(self, ratio, cd50, **extra):
-        """The sample section of a packing compacted around the intruder at (ratio, cd50)."""
+    def intruder_sample(self, ratio, cd50, sector="full", **extra):
+        """The sample section of a packing compacted around the intruder at (ratio, cd50):
+        the whole chamber, or its quarter (sector 'quarter', the packing ``..._q.h5``)."""
         height, tip = self.chamber_geometry(ratio, cd50)
         return dict(self.config["sample"], D_chamber=float(cd50) * self.d50, H_chamber=height,
-                    intruder={"ratio": float(ratio), "tip_height": tip}, **extra)
+                    intruder={"ratio": float(ratio), "tip_height": tip},
+                    **({} if sector == "full" else {"sector": sector}), **extra)
 
     def plain_sample(self, cd50, seed=None):
         """The sample section of a plain packing (the triaxial test's) cd50 D50 wide."""
@@ -153,9 +163,25 @@ class SweepPlan:
                 f"_m{fmt(self.density_scale if mscale is None else mscale)}.h5")
 
     def seed_run_path(self, mode, ratio, seed, **kw):
-        """The run of one packing seed (seed 0: the profile's own packing)."""
+        """The run of one packing seed (seed 0: the profile's own packing); from
+        chamber.quarter.from_ratio on, the quarter chamber's (lev q; seed 0 only)."""
         lev = "" if int(seed) == 0 else f"sd{int(seed)}"
+        if sector_for(self.config, ratio) == "quarter":
+            if lev:
+                raise ValueError(f"chamber.quarter.from_ratio = "
+                                 f"{self.config['chamber']['quarter']['from_ratio']}: ratio "
+                                 f"{ratio} runs in a quarter, which has seed 0 only (raise "
+                                 f"from_ratio above sweep.seeds_below)")
+            lev = "q"
         return self.run_path(mode, ratio, mscale=self.density_scale_at(ratio), lev=lev, **kw)
+
+    def sector_test_runs(self, ratio=None):
+        """The quarter-chamber growth runs of chamber.quarter.test_ratios (seed 0), each beside
+        its point's full run: the quarter's error where the full chamber is affordable."""
+        q = self.config["chamber"].get("quarter") or {}
+        return [self.run_path("growth", r, mscale=self.density_scale_at(r), lev="q")
+                for r in q.get("test_ratios", [])
+                if ratio is None or float(r) == float(ratio)]
 
     def stored(self, path):
         """The committed copy of a run (sweep.stored_runs/<its file name>) when there is
@@ -200,7 +226,7 @@ class SweepPlan:
         if not runs:
             raise ValueError(f"point r{ratio}: not a ratio of sweep.ratios "
                              f"{self.config['sweep']['ratios']}")
-        return runs
+        return runs + [self.stored(p) for p in self.sector_test_runs(ratio)]
 
     # ---- triaxial tests
     @staticmethod
@@ -346,10 +372,9 @@ class SweepPlan:
         top = os.path.dirname(os.path.normpath(self.stored_runs))
         groups = [[(f"results/points/r{fmt(ratio)}.md",
                     os.path.join(top, "points", f"r{fmt(ratio)}.md"))]]
-        for e in self.sweep_table():
-            if e["ratio"] != float(ratio):
-                continue
-            run = self.seed_run_path(e["mode"], e["ratio"], e["seed"])
+        runs = [self.seed_run_path(e["mode"], e["ratio"], e["seed"])
+                for e in self.sweep_table() if e["ratio"] == float(ratio)]
+        for run in runs + self.sector_test_runs(ratio):
             stem = os.path.splitext(os.path.basename(run))[0]
             pack = packing_stem(stem)
             group = [(run, os.path.join(self.stored_runs, os.path.basename(run)))]

@@ -8,10 +8,13 @@ from ..dem import diagnostics as dg
 from ..dem.system import ContactLaw, InstabilityError, System, Walls
 
 
-def is_equilibrated(system, pressure, stress_tol=0.01, unbalanced_tol=0.01):
-    """Every wall within stress_tol of the target and unbalanced force below unbalanced_tol."""
+def is_equilibrated(system, pressure, stress_tol=0.01, unbalanced_tol=0.01, walls=None):
+    """Every wall (or the walls listed: a quarter's symmetry planes are fixed and carry the
+    pressure less the intruder's share) within stress_tol of the target and unbalanced force
+    below unbalanced_tol."""
     sig = dg.wall_stresses(system)
-    ok_walls = bool(np.all(np.abs(sig - pressure) <= stress_tol * pressure))
+    held = sig if walls is None else sig[list(walls)]
+    ok_walls = bool(np.all(np.abs(held - pressure) <= stress_tol * pressure))
     ub = dg.unbalanced_force_ratio(system)
     return ok_walls and ub < unbalanced_tol, sig, ub
 

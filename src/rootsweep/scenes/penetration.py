@@ -27,15 +27,18 @@ from ..dem.timestep import critical_time_step
 
 REPRESENTATIONS = ("analytic", "sphere_chain")
 from ..dem.walls import FIXED, SERVO
+from ..sector import sector_fraction
 
 
 WALL_TYPES = ("fixed", "servo", "lateral_servo")
 
 
-def set_chamber_walls(system, walls, pressure):
+def set_chamber_walls(system, walls, pressure, sector="full"):
     """The chamber's boundary type: 'fixed' (the paper's six rigid walls; BC3-like in a
     calibration chamber's terms), 'lateral_servo' (the four side walls held at the confining
-    pressure, base and top fixed: BC1-like) or 'servo' (all six at the pressure)."""
+    pressure, base and top fixed: BC1-like) or 'servo' (all six at the pressure). In a
+    quarter (sector 'quarter') the walls x_min and y_min are the symmetry planes through the
+    axis and stay fixed whatever the type."""
     if walls == "fixed":
         system.walls.fix()
     elif walls == "servo":
@@ -46,6 +49,9 @@ def set_chamber_walls(system, walls, pressure):
     else:
         raise ConfigError(f"penetration.walls = {walls!r}: allowed "
                           f"{', '.join(repr(w) for w in WALL_TYPES)}")
+    if sector_fraction(sector) < 1.0:
+        system.walls.fix((0, 2))
+
 
 
 def travel_limit(pen, d_root, d50, gap):
@@ -100,7 +106,7 @@ def density_scale_for(velocity, d_root, d50, density, pressure, target, max_scal
 
 
 def _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation, chain_spacing,
-            safety, density_scale, inertial_bound, active_zone, time_step):
+            safety, density_scale, inertial_bound, active_zone, time_step, sector):
     """The run's kinematics, mass scaling, time step, intruder representation, active zone
     and chamber walls (penetrate's settings, applied to the system once)."""
     s.intr[I_VTIP] = -velocity
@@ -155,7 +161,7 @@ def _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation, cha
                           az["wake_fraction"] * velocity, az["every"])
     else:
         s.set_active_zone(None, 0, 0, 0)
-    set_chamber_walls(s, walls, pressure)
+    set_chamber_walls(s, walls, pressure, sector)
     s.walls.mode[:] = np.where(s.walls.mode == SERVO, SERVO, FIXED)
 
 
@@ -163,7 +169,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
               chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
               active_zone=None, stop_rule=None, check_every=10, time_step=None,
-              checkpoint=None, checkpoint_every=0, checkpoint_key=""):
+              checkpoint=None, checkpoint_every=0, checkpoint_key="", sector="full"):
     """Drive the intruder of a System (compacted around it) down, at most by `depth`.
 
     Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
@@ -189,7 +195,11 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     Checkpoints (scenes/checkpoint.py): with `checkpoint` (a path) the run's state is written
     there every `checkpoint_every` records; a run started with a checkpoint of the same
     `checkpoint_key` resumes from it (the system passed in is then replaced by the stored
-    one: the result's "system") and ends bit for bit as the uninterrupted run."""
+    one: the result's "system") and ends bit for bit as the uninterrupted run.
+
+    sector 'quarter' (the packing's sample.sector): the system is the quarter x >= 0, y >= 0
+    of the chamber about the axis, which runs along the x_min, y_min edge; the forces are the
+    quarter body's and the pressures divide them by a quarter of the tip's area."""
     s = system
     if s.intr[I_ACTIVE] == 0.0:
         raise ConfigError("the packing has no intruder: compact it with sample.intruder set")
@@ -206,7 +216,22 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     z0 = float(s.intr[I_ZTIP])
     wp = s.walls.pos
     gap0 = float(z0 - wp[4])  # wp is the live wall array: servo walls move during the run
-    if not (wp[0] < s.intr[I_AX] < wp[1] and wp[2] < s.intr[I_AY] < wp[3] and wp[4] < z0 < wp[5]):
+    frac = sector_fraction(sector)
+    if frac < 1.0:
+        # the quarter's axis lies on its symmetry planes (to rounding)
+        tol = 1e-9 * float(wp[1] - wp[0])
+        inside = abs(s.intr[I_AX] - wp[0]) <= tol and abs(s.intr[I_AY] - wp[2]) <= tol
+        if not inside:
+            raise ConfigError(
+                f"sector = {sector!r}: the intruder axis ({s.intr[I_AX]:.4g}, "
+                f"{s.intr[I_AY]:.4g}) m does not lie on the x_min, y_min edge "
+                f"({wp[0]:.4g}, {wp[2]:.4g}) m: compact the packing with sample.sector = "
+                f"{sector!r}")
+        inside = inside and wp[4] < z0 < wp[5]
+    else:
+        inside = wp[0] < s.intr[I_AX] < wp[1] and wp[2] < s.intr[I_AY] < wp[3] and \
+            wp[4] < z0 < wp[5]
+    if not inside:
         raise ConfigError("the intruder tip lies outside the chamber")
     if depth is None:
         raise ConfigError("penetration depth not given")
@@ -223,10 +248,11 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     if checkpoint is not None and checkpoint_every > 0:
         from . import checkpoint as ck
         resumed = ck.load(checkpoint, checkpoint_key, s.max_overlap)
-    area = math.pi * d_root ** 2 / 4.0
+    area = frac * math.pi * d_root ** 2 / 4.0  # the simulated part of the tip's area
     if resumed is None:
         _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation,
-                chain_spacing, safety, density_scale, inertial_bound, active_zone, time_step)
+                chain_spacing, safety, density_scale, inertial_bound, active_zone, time_step,
+                sector)
         loop = dict(nsteps_total=int(math.ceil(depth / (velocity * s.dt))), done=0,
                     steps0=s.steps, time0=s.time, dt_now=s.dt, wall_before=0.0,
                     z0=z0, gap0=gap0, density_scale=density_scale)
@@ -294,7 +320,8 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         tip_start_gap=gap0, system=s, resumed=resumed is not None,
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,
-        representation=representation, dt=s.dt, density_scale=loop["density_scale"],
+        representation=representation, sector=sector, dt=s.dt,
+        density_scale=loop["density_scale"],
         safety=s.safety, active_zone=bool(active_zone),
         mean_frozen_fraction=float(rec["frozen_fraction"].mean()),
         inertial_number=inertial_number(velocity, d_root, d50, s.density, pressure))

@@ -27,6 +27,7 @@ import math
 import numpy as np
 
 from ..dem.system import ConfigError
+from ..sector import sector_fraction
 from .cloud import psd_radii
 
 GAP = 0.05     # lattice spacing 2 r_max (1 + GAP), as lattice_cloud
@@ -80,8 +81,10 @@ def refined_counts(smp, intruder_volume):
     """Grains per shell and their radii (same PSD shape, scaled per shell)."""
     edges, scales = shell_layout(smp)
     side = smp["D_chamber"]
-    vol = shell_areas(edges, side) * float(smp.get("H_chamber") or side)
-    vol[0] -= intruder_volume
+    # a quarter holds a quarter of every shell (the square is symmetric about the axis)
+    vol = shell_areas(edges, side) * float(smp.get("H_chamber") or side) * \
+        sector_fraction(smp.get("sector", "full"))
+    vol[0] -= intruder_volume  # of the simulated box (sample.intruder_volume)
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
     v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
@@ -93,7 +96,9 @@ def refined_cloud(smp, intruder_volume, rng):
     """Loose non-overlapping cloud of the refined sample.
 
     Returns (positions, radii, shell index per grain, box width, box height); the box is
-    [0, width]^2 x [0, height] with the intruder axis through its centre."""
+    [0, width]^2 x [0, height] with the intruder axis through its centre (a quarter: along
+    its x = 0, y = 0 edge, the box half as wide)."""
+    quarter = sector_fraction(smp.get("sector", "full")) < 1.0
     edges, scales, counts = refined_counts(smp, intruder_volume)
     radii = [psd_radii(int(c), smp["psd"], smp["D50"], rng) * s for c, s in zip(counts, scales)]
     dc = smp["D_chamber"]
@@ -109,18 +114,21 @@ def refined_cloud(smp, intruder_volume, rng):
     expand *= 1.05
     for _ in range(40):
         side = expand * dc
-        placed = _place(radii, edges * expand, side, aspect * side, rng)
+        width = 0.5 * side if quarter else side
+        placed = _place(radii, edges * expand, width, aspect * side, rng,
+                        0.0 if quarter else 0.5 * side)
         if placed is not None:
             pos, rad, shell = placed
-            return pos, rad, shell, side, aspect * side
+            return pos, rad, shell, width, aspect * side
         expand *= 1.08
     raise ConfigError("sample.refinement: could not lay out the loose cloud (shells too "
                       "thin for their grains); raise refinement.layers")
 
 
-def _place(radii, edges, side, height, rng):
-    """Lattice sites per shell; None if some shell has too few."""
-    centre = 0.5 * side
+def _place(radii, edges, side, height, rng, centre):
+    """Lattice sites per shell in [0, side]^2 x [0, height] about the axis (centre,
+    centre); None if some shell has too few. The lattice starts at 0, so no cell crosses
+    a quarter's symmetry planes."""
     pos_all, rad_all, shell_all = [], [], []
     for k, r in enumerate(radii):
         n = len(r)

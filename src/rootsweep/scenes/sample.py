@@ -35,6 +35,7 @@ from ..dem.system import ConfigError, ContactLaw, InstabilityError, System, Wall
 from .cloud import lattice_box_cloud, psd_radii
 from .compaction import is_equilibrated
 from .refinement import refined_counts, refined_cloud
+from ..sector import sector_fraction as fraction
 
 
 def law_from(cfg_contact, phi_c_deg=None):
@@ -42,6 +43,42 @@ def law_from(cfg_contact, phi_c_deg=None):
     if phi_c_deg is not None:
         c["phi_c_deg"] = phi_c_deg
     return ContactLaw(**c)
+
+
+def sector_fraction(smp):
+    """Fraction of the chamber (and of the intruder) simulated: 1 (full) or 1/4 (quarter).
+
+    A quarter is the axisymmetric chamber cut by the two planes through the intruder axis
+    (x = 0, y = 0), each a rigid frictionless wall that holds its normal displacement at zero
+    and carries no shear: the mean field's symmetry conditions (DEM calibration chambers cut
+    the same way, e.g. the 30-degree segment with particle refinement of Falagush, McDowell,
+    Yu & de Bono 2015, Granular Matter 17(4); a 90-degree one here, whose planes are the
+    box's own walls). A grain against the
+    plane meets a flat wall, not its mirror image: the packing layers against it over a few
+    D50, so the quarter's error is measured, not assumed (README, "The converged profile")."""
+    sector = smp.get("sector", "full")
+    f = fraction(sector)
+    if f < 1.0 and not smp.get("intruder"):
+        raise ConfigError("sample.sector = 'quarter' needs sample.intruder: the sector is cut "
+                          "about the intruder's axis")
+    return f
+
+
+def box_width(smp):
+    """Width (x and y) of the simulated box [m]: D_chamber, or D_chamber / 2 for a quarter."""
+    return smp["D_chamber"] * (0.5 if sector_fraction(smp) < 1.0 else 1.0)
+
+
+def servo_walls(smp):
+    """The walls a servo may move: all six, or all but the quarter's symmetry planes
+    (x_min, y_min: walls 0 and 2)."""
+    return (1, 3, 4, 5) if sector_fraction(smp) < 1.0 else tuple(range(6))
+
+
+def axis_xy(smp, width):
+    """(x, y) of the intruder axis in a box [0, width]^2: the centre, or the quarter's
+    corner (0, 0)."""
+    return (0.0, 0.0) if sector_fraction(smp) < 1.0 else (0.5 * width, 0.5 * width)
 
 
 def chamber_height(smp):
@@ -97,26 +134,30 @@ def tall_chamber(width, d_root, d50, max_travel, tip_depth=None):
 
 
 def intruder_volume(smp):
-    """Volume of the intruder inside the chamber (tip at tip_height, shaft to the top)."""
+    """Volume of the intruder inside the simulated box (tip at tip_height, shaft to the
+    top; a quarter of it in a quarter)."""
     it = smp.get("intruder")
     if not it:
         return 0.0
     r = 0.5 * it["ratio"] * smp["D50"]
     h = r / math.tan(math.radians(it["half_angle_deg"]))
     length = chamber_height(smp) - tip_height(smp)
+    f = sector_fraction(smp)
     if h >= length:
-        return math.pi * (length * math.tan(math.radians(it["half_angle_deg"]))) ** 2 * length / 3
-    return math.pi * r * r * (h / 3.0 + (length - h))
+        return f * math.pi * (length * math.tan(math.radians(it["half_angle_deg"]))) ** 2 * \
+            length / 3
+    return f * math.pi * r * r * (h / 3.0 + (length - h))
 
 
 def grain_count(smp):
-    """Number of grains that fill the chamber (less the intruder) at the target porosity."""
+    """Number of grains that fill the simulated box (less the intruder) at the target
+    porosity."""
     if smp.get("refinement"):
         return int(refined_counts(smp, intruder_volume(smp))[2].sum())
     rng = np.random.default_rng(smp["seed"])
     probe = psd_radii(200_000, smp["psd"], smp["D50"], rng)
     v_mean = float(np.mean(4.0 / 3.0 * math.pi * probe ** 3))
-    v_free = smp["D_chamber"] ** 2 * chamber_height(smp) - intruder_volume(smp)
+    v_free = box_width(smp) ** 2 * chamber_height(smp) - intruder_volume(smp)
     return max(2, int(round((1.0 - smp["porosity"]) * v_free / v_mean)))
 
 
@@ -130,11 +171,12 @@ def intruder_params(smp, centre):
 def loose_cloud(smp):
     """A non-overlapping cloud filling a box larger than the chamber (same aspect); with an
     intruder, the grains that would overlap it are left out (its axis runs through the
-    centre of the box, its tip at tip_height above the bottom of the compacted box).
+    centre of the box, or along its x_min, y_min edge for a quarter; its tip at tip_height
+    above the bottom of the compacted box).
 
     Returns (positions, radii, box sides (3,), intruder vector or None)."""
     rng = np.random.default_rng(smp["seed"])
-    aspect = chamber_height(smp) / smp["D_chamber"]
+    aspect = chamber_height(smp) / box_width(smp)
     if smp.get("refinement"):
         # graded grains, coarser away from the axis (refinement.py)
         pos, rad, _, side, height = refined_cloud(smp, intruder_volume(smp), rng)
@@ -147,7 +189,7 @@ def loose_cloud(smp):
         # the walls close in by about the same distance from each side (their speed is
         # capped), so the tip keeps its distance to the bottom wall plus that excess
         z = 0.5 * (height - chamber_height(smp)) + tip_height(smp)
-        intr = intruder_params(smp, np.array([0.5 * side, 0.5 * side, z]))
+        intr = intruder_params(smp, np.array([*axis_xy(smp, side), z]))
         free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
                          for p, r in zip(pos, rad)])
         pos, rad = pos[free], rad[free]
@@ -166,7 +208,7 @@ def growth_cloud(smp):
     pos, rad, sides, intr = loose_cloud(smp)
     c = smp["compaction"]
     solid = float(np.sum(4.0 / 3.0 * math.pi * rad ** 3))
-    h, w = chamber_height(smp), smp["D_chamber"]
+    h, w = chamber_height(smp), box_width(smp)
     v_box = solid / (1.0 - smp["porosity"] - c["growth_slack"])
     if smp.get("intruder"):
         v_box += intruder_volume(smp)
@@ -182,7 +224,7 @@ def growth_cloud(smp):
     pos = pos * f
     if intr is not None:
         z = 0.5 * (new_sides[2] - h) + tip_height(smp)
-        intr = intruder_params(smp, np.array([0.5 * new_sides[0], 0.5 * new_sides[1], z]))
+        intr = intruder_params(smp, np.array([*axis_xy(smp, new_sides[0]), z]))
         free = np.array([intruder_gap(p[0], p[1], p[2], r, intr)[0] > 0.0
                          for p, r in zip(pos, rad)])
         pos, rad = pos[free], rad[free]
@@ -206,7 +248,7 @@ class Compaction:
     def _chunk(self, s, stage):
         s.run(self.smp["compaction"]["chunk"])
         ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
-                                      self.smp["unbalanced_tol"])
+                                      self.smp["unbalanced_tol"], servo_walls(self.smp))
         if self.progress is not None:
             self.progress(s, stage, sig, ub)
         if s.steps > self.smp["compaction"]["max_steps"]:
@@ -235,7 +277,7 @@ class Compaction:
         s.run(every)
         if (s.steps - st["steps0"]) % c["chunk"] < every:
             ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
-                                          self.smp["unbalanced_tol"])
+                                          self.smp["unbalanced_tol"], servo_walls(self.smp))
             if self.progress is not None:
                 self.progress(s, f"radius growth to {scale:.4f}", sig, ub)
         if s.steps > c["max_steps"]:
@@ -251,7 +293,7 @@ class Compaction:
             st["stage"] = "compact"
 
     def _start_servo(self, s):
-        s.walls.servo(self.smp["pressure"])
+        s.walls.servo(self.smp["pressure"], servo_walls(self.smp))
         s.servo_max_step = min(s.servo_max_step,
                                self.smp["compaction"]["max_wall_speed"] * s.dt)
 
@@ -267,7 +309,8 @@ class Compaction:
         elif stage == "compact":
             # 1. compaction at the starting friction, to the target stress
             ok, sig, ub = self._chunk(s, f"compaction at {st['phi']:.2f} deg")
-            if np.all(np.abs(sig - p) <= smp["stress_tol"] * p) and \
+            held = sig[list(servo_walls(smp))]  # a quarter's planes are not held
+            if np.all(np.abs(held - p) <= smp["stress_tol"] * p) and \
                     ub < 10 * smp["unbalanced_tol"]:
                 self.stages.append(("compaction", st["phi"], s.steps, dg.porosity(s)))
                 if dg.porosity(s) < target - smp["porosity_tol"]:
@@ -310,7 +353,8 @@ class Compaction:
                 st["stage"] = "check"
                 return
             ok, sig, ub = self._chunk(s, "frictionless")
-            if np.all(np.abs(sig - p) <= 3 * smp["stress_tol"] * p) and \
+            held = sig[list(servo_walls(smp))]
+            if np.all(np.abs(held - p) <= 3 * smp["stress_tol"] * p) and \
                     ub < 10 * smp["unbalanced_tol"]:
                 st["stage"] = "check"
         elif stage == "check":

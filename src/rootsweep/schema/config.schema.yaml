@@ -10,6 +10,7 @@ properties:
     properties:
       D50: {type: number, exclusiveMinimum: 0, default: 0.001, description: median grain diameter}
       D_chamber: {type: number, exclusiveMinimum: 0, default: 0.015, description: width of the chamber (x and y)}
+      sector: {type: string, enum: [full, quarter], default: full, description: "the part of the chamber simulated: full, or the quarter x >= 0, y >= 0 about the intruder axis (its x_min and y_min walls the symmetry planes, rigid and frictionless; forces are the quarter body's, pressures over a quarter of the tip's area); quarter needs an intruder"}
       H_chamber: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "height of the chamber (z); null: D_chamber (the paper's cube)"}
       psd:
         type: object
