@@ -427,6 +427,10 @@ def test_point_table_gives_each_runs_verdict(tmp_path):
     assert len(rows) == 4
     area = math.pi * 6.8e-3 ** 2 / 4  # write_run's D50 = 1 mm
     assert "| ok.h5 | growth |" in rows[2] and "| yes |" in rows[2]
+    assert " D_root | yes |" in rows[2]  # the travel in the window's unit
+    # below the rule's ratio_split the lengths are in D50
+    low = point_markdown([ok], SteadyRule(ratio_split=10.0)).strip().splitlines()[2]
+    assert " D50 | " in low and " D_root | " not in low
     assert f"{2.0 / area / 1e6:.4g} +/-" in rows[2]
     assert "| ramp.h5 | push |" in rows[3] and "**no** (trend +" in rows[3]
     assert "over the window)" in rows[3]

@@ -91,10 +91,13 @@ def window_mean(path, start_depth, end_depth, variable="pressure"):
 def point_markdown(paths, rule=None):
     """One sweep point's runs as a markdown table: mode, packing seed, grains, travel, the
     steady verdict with its mean (or why not), the largest overlap and the run's wall time."""
-    rows = ["| run | mode | seed | grains | travel [D_root] | steady | pressure [MPa] "
+    rule = SteadyRule() if rule is None else rule
+    rows = ["| run | mode | seed | grains | travel | steady | pressure [MPa] "
             "| largest overlap [R] | wall [s] |", "|---|---|---|---|---|---|---|---|---|"]
     for p in paths:
         r = run_result(p, rule)
+        # lengths in the unit of the rule's window (D_root from ratio_split on, else D50)
+        unit = "D_root" if float(r["D_root"]) >= rule.ratio_split * float(r["D50"]) else "D50"
         seed = r.get("seed", r.get("sample_seed", ""))
         if r["steady"]:
             verdict = "yes"
@@ -102,12 +105,12 @@ def point_markdown(paths, rule=None):
         else:
             trend = r["steady_trend"]
             verdict = f"**no** ({r['steady_reason']}" + \
-                (f" {trend:+.1%} over {r['window_D_root']:.3g} D_root" if math.isfinite(trend)
-                 else "") + ")"
+                (f" {trend:+.1%} over {r['window_' + unit]:.3g} {unit}"
+                 if math.isfinite(trend) else "") + ")"
             value = (f"({r['steady_mean_pressure'] / 1e6:.4g} over the window)"
                      if math.isfinite(r["steady_mean_pressure"]) else "-")
         mode = r["mode"] + (f" ({r['sector']})" if r.get("sector", "full") != "full" else "")
         rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {mode} | {seed} | "
-                    f"{int(r.get('particles', 0)):,} | {r['travel_D_root']:.3g} | {verdict} | "
+                    f"{int(r.get('particles', 0)):,} | {r['travel_' + unit]:.3g} {unit} | {verdict} | "
                     f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
     return "\n".join(rows) + "\n"
