@@ -18,7 +18,7 @@ D50 = 1e-3
 
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
-              n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None):
+              n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None, sector="full"):
     """A run file as ``rootsweep penetrate`` writes it (raw series only).
 
     The force (growth: tip; push: tip + shaft) rises over the first quarter of the records,
@@ -28,7 +28,8 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     test's minimum window (1 D_root, or 10 D50 below D_root/D50 = 1), so the run is steady;
     ``ramp`` > 0 adds a linear rise of that fraction over the plateau (an unsteady run);
     ``below_end`` [m]: the soil left below the tip at the end of the travel (tip_start_gap =
-    travel + below_end; default one D_root)."""
+    travel + below_end; default one D_root); ``sector`` 'quarter': a quarter chamber's file
+    (the forces a quarter of the body's ``force``, the pressure the same)."""
     rng = np.random.default_rng(seed)
     d_root = ratio * D50
     area = math.pi * d_root ** 2 / 4
@@ -48,9 +49,10 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     total[k:] = force + a * np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
     total[k:] += force * ramp * np.linspace(-0.5, 0.5, m)
     share = 0.7 if mode == "push" else 1.0
+    pressure = total / area
+    total = total * (0.25 if sector == "quarter" else 1.0)  # the simulated body's
     tip = share * total
     shaft = total - tip
-    pressure = total / area
     ds = xr.Dataset({
         "depth": ("time", depth, {"units": "m"}),
         "tip_force": ("time", tip, {"units": "N", "long_name":
@@ -58,8 +60,8 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         "shaft_force": ("time", shaft, {"units": "N"}),
         "pressure": ("time", pressure, {"units": "Pa", "long_name":
                      "growth: tip force / area; push: (tip + shaft) / area"}),
-        "tip_pressure": ("time", tip / area, {"units": "Pa"}),
-        "total_pressure": ("time", total / area, {"units": "Pa"}),
+        "tip_pressure": ("time", share * pressure, {"units": "Pa"}),
+        "total_pressure": ("time", pressure, {"units": "Pa"}),
         "tip_contacts": ("time", rng.integers(1, 20, n_time), {"units": "1"}),
         "shaft_contacts": ("time", rng.integers(0, 50, n_time), {"units": "1"}),
         "kinetic_energy": ("time", np.abs(rng.standard_normal(n_time)) * 1e-9, {"units": "J"}),
@@ -78,7 +80,7 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         velocity=float(velocity), representation="analytic", particles=particles,
         seed=int(run_seed), stop_reason="steady", max_travel=float(depth[-1]),
         particle_steps_per_s=particles * steps / wall_seconds, inertial_number=1e-3,
-        dt=1e-8, walls="fixed", chain_spacing=0.25, packing="synthetic.h5",
+        dt=1e-8, walls="fixed", sector=sector, chain_spacing=0.25, packing="synthetic.h5",
         records=n_time,
         tip_start_gap=float(depth[-1]) + (d_root if below_end is None else float(below_end)))
     return store.write(ds, path)

@@ -434,3 +434,21 @@ def test_point_table_gives_each_runs_verdict(tmp_path):
     assert f"{2.0 / area / 1e6:.4g} +/-" in rows[2]
     assert "| ramp.h5 | push |" in rows[3] and "**no** (trend +" in rows[3]
     assert "over the window)" in rows[3]
+
+
+def test_a_quarter_run_reads_as_the_whole_body(tmp_path):
+    """A quarter chamber's run (sample.sector = quarter) stores the quarter body's forces and
+    the pressure over a quarter of the area: its steady force and shaft gradient are the
+    whole body's, and the point table compares it with the full chamber's run."""
+    from rootsweep.analysis.runs import point_markdown, run_result
+    full = write_run(tmp_path / "full.h5", "push", 6.8, 2.0, ramp=0.4)
+    quarter = write_run(tmp_path / "quarter.h5", "push", 6.8, 2.0, ramp=0.4, sector="quarter")
+    rf, rq = run_result(full), run_result(quarter)
+    for key in ("steady_mean_pressure", "steady_mean_force", "shaft_force_gradient"):
+        assert rq[key] == pytest.approx(rf[key], rel=1e-12)
+    g_full = write_run(tmp_path / "g_full.h5", "growth", 6.8, 2.0)
+    g_quarter = write_run(tmp_path / "g_q.h5", "growth", 6.8, 2.1, sector="quarter")
+    text = point_markdown([g_full, g_quarter])
+    assert "| growth (quarter) |" in text
+    # SEMs 2 % of each mean: hypot(0.02 x 2.1, 2.1 x 0.02 x 2.0) / 2.0 = 3.0 %
+    assert "quarter / full - 1 = +5.0% +/- 3.0%" in text

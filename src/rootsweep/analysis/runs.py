@@ -94,8 +94,10 @@ def point_markdown(paths, rule=None):
     rule = SteadyRule() if rule is None else rule
     rows = ["| run | mode | seed | grains | travel | steady | pressure [MPa] "
             "| largest overlap [R] | wall [s] |", "|---|---|---|---|---|---|---|---|---|"]
+    results = []
     for p in paths:
         r = run_result(p, rule)
+        results.append(r)
         # lengths in the unit of the rule's window (D_root from ratio_split on, else D50)
         unit = "D_root" if float(r["D_root"]) >= rule.ratio_split * float(r["D50"]) else "D50"
         seed = r.get("seed", r.get("sample_seed", ""))
@@ -113,4 +115,25 @@ def point_markdown(paths, rule=None):
         rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {mode} | {seed} | "
                     f"{int(r.get('particles', 0)):,} | {r['travel_' + unit]:.3g} {unit} | {verdict} | "
                     f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
-    return "\n".join(rows) + "\n"
+    notes = [quarter_note(q, f) for q in results for f in results
+             if q.get("sector", "full") == "quarter" and f.get("sector", "full") == "full"
+             and q["mode"] == f["mode"]]
+    return "\n".join(rows) + "\n" + "".join(f"\n{n}\n" for n in notes)
+
+
+def quarter_note(q, f):
+    """The quarter chamber's run against the full chamber's (chamber.quarter.test_ratios):
+    quarter / full - 1 of the steady means, its SEM from both (independent packings)."""
+    pq, sq = q["steady_mean_pressure"], q["steady_sem_pressure"]
+    pf, sf = f["steady_mean_pressure"], f["steady_sem_pressure"]
+    name = f"{q['mode']} at D_root/D50 = {float(q['ratio']):g}"
+    if not (q["steady"] and f["steady"]):
+        return (f"Quarter against full chamber, {name}: not compared (steady: quarter "
+                f"{'yes' if q['steady'] else 'no'}, full {'yes' if f['steady'] else 'no'}).")
+    d = pq / pf - 1.0
+    se = math.hypot(sq / pf, pq * sf / pf ** 2)
+    return (f"Quarter against full chamber, {name}: {pq / 1e6:.4g} against {pf / 1e6:.4g} MPa, "
+            f"quarter / full - 1 = {d:+.1%} +/- {se:.1%} (SEM; two packings, so the seed "
+            f"spread is part of it); {int(q.get('particles', 0)):,} against "
+            f"{int(f.get('particles', 0)):,} grains, {float(q.get('wall_seconds', math.nan)):.0f} "
+            f"against {float(f.get('wall_seconds', math.nan)):.0f} s of run.")
