@@ -41,7 +41,9 @@ def main(argv):
         for group in runs + [table]:
             src = group[0][0]
             if not os.path.exists(src):
-                print(f"point {ratio}: {src} not produced yet, not stored")
+                done = os.path.exists(group[0][1])
+                print(f"point {ratio}: {src} " + (f"already stored ({group[0][1]})" if done
+                                                   else "not produced yet, not stored"))
                 continue
             missing = [a for a, _ in group if not os.path.exists(a)]
             if missing:
