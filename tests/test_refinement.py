@@ -141,3 +141,29 @@ def test_region_stress_and_the_refined_core_check(dense_frictional):
     assert dg.region_mean_stress(shrunk, mask, n) < 0.1 * 1e5
     with pytest.raises(ConfigError, match="refined core .* kPa, below"):
         check_refined_core(shrunk, smp)
+
+
+def test_region_stress_counts_a_symmetry_planes_contacts(dense_frictional):
+    """A region against a wall: without its wall contacts the grain-centred Love-Weber sum
+    misses the load the wall carries; with the wall taken as a symmetry plane (its contact
+    = the mirror grain's, f times the centre's distance to the plane) the region carries
+    the pressure again. A quarter chamber's core lies
+    against two such planes (scenes/sample.py refined_core)."""
+    from rootsweep.dem import diagnostics as dg
+    from rootsweep.dem.system import System, Walls
+    d = dense_frictional
+    s = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), hist_pairs=d["hist"])
+    n = dg.porosity(s)
+    lo = s.walls.pos[0::2]
+    hi = s.walls.pos[1::2]
+    # a slab two grains thick against x_min, away from the other walls
+    slab = (s.pos[:, 0] - lo[0] < 2e-3)
+    for ax in (1, 2):
+        slab &= (s.pos[:, ax] - lo[ax] > 2e-3) & (hi[ax] - s.pos[:, ax] > 2e-3)
+    assert slab.sum() > 40
+    without = dg.region_mean_stress(s, slab, n)
+    with_plane = dg.region_mean_stress(s, slab, n, planes=(0,))
+    # measured 98.3 kPa with the plane, 88.8 without: the wall carries a tenth of a slab two
+    # grains thick; 5 % separates the right sum from the one without it (or with it twice)
+    assert with_plane == pytest.approx(1e5, rel=0.05)
+    assert without < 0.95 * with_plane

@@ -119,15 +119,23 @@ def elastic_energy(system):
     return float(e)
 
 
-def region_mean_stress(system, mask, porosity):
+def region_mean_stress(system, mask, porosity, planes=()):
     """Mean stress [Pa] carried by the grains of a region (mask over the system's grains):
     Love-Weber with the grain-centred split of every grain-grain contact (half of f . l to
-    each grain), over the region's volume (its solid volume / (1 - porosity))."""
+    each grain), over the region's volume (its solid volume / (1 - porosity)).
+
+    planes: walls that are symmetry planes (a quarter chamber's x_min, y_min): a grain's
+    contact with one stands for the contact with its mirror image, whose half of f . l is
+    the normal force times the grain centre's distance to the plane."""
     s = system
     c = contact_table(s)
     fl = 0.5 * np.einsum("ij,ij->i", c["force"], c["branch"])
     inside = np.asarray(mask, dtype=bool)
     load = fl[inside[c["index_i"]]].sum() + fl[inside[c["index_j"]]].sum()
+    if len(planes):
+        pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+        on = inside[pi] & np.isin(pw, np.asarray(planes))
+        load += float(np.sum(fm[on] * (s.rad[pi[on]] - ov[on])))
     volume = np.sum(4.0 / 3.0 * np.pi * s.rad[inside] ** 3) / (1.0 - porosity)
     return float(load / (3.0 * volume)) if volume > 0 else float("nan")
 

@@ -443,7 +443,8 @@ def refined_core(system, smp):
     rho = np.hypot(system.pos[:, 0] - ax, system.pos[:, 1] - ay)
     inner = 0.5 * d_root + 1.5 * d50 if it else 0.0
     mask = (rho >= inner) & (rho <= r_ref)
-    return mask, dg.region_mean_stress(system, mask, dg.porosity(system))
+    planes = tuple(w for w in range(6) if w not in servo_walls(smp))  # a quarter's (0, 2)
+    return mask, dg.region_mean_stress(system, mask, dg.porosity(system), planes)
 
 
 def check_refined_core(system, smp):
