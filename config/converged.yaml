@@ -29,10 +29,12 @@ chamber:
   per_d50: 136
   tip_depth: {per_root: 1.5, per_d50: 5.0}
   # the quarter chamber (sample.sector = quarter: the 90-degree sector about the axis, its
-  # two cut planes rigid frictionless walls, a quarter of the grains) from 10 on: ratio 15's
-  # 593,000 grains become 148,000; measured first at 6.8 beside the full chamber
-  # (test_ratios: the point runs a quarter growth run too)
-  quarter: {from_ratio: 10.0, test_ratios: [6.8]}
+  # two cut planes rigid frictionless walls, a quarter of the grains), measured beside the
+  # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run too):
+  # -26 %, +10 %, -23 % (the flat planes loosen the soil along the axis), far outside the
+  # seed spread, so no sweep point runs in a quarter (from_ratio null; README, "The
+  # converged profile")
+  quarter: {from_ratio: null, test_ratios: [2.6, 4.5, 6.8]}
 penetration:
   # constant-stress side walls at the sample pressure, base fixed, top held (BC1-like): at
   # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,
