@@ -56,9 +56,9 @@ penetration:
                ratio_split: 3.0}
   stop: {check_every: 10, min_travel_d50: 15.0, ratio_split: 3.0}
 sweep:
-  # 1.5 and 4.5 beside the issue's list: three or more points on each side of 1 for the slopes
-  # (1 itself belongs to neither regime)
-  ratios: [0.03, 0.1, 0.3, 1.0, 1.5, 2.6, 4.5, 6.8, 15.0]
+  # 0.5, 1.5 and 4.5 beside the issue's list: four points below 1 (three leave the slope one
+  # degree of freedom: +/- 3.6 measured) and four above (1 itself belongs to neither regime)
+  ratios: [0.03, 0.1, 0.3, 0.5, 1.0, 1.5, 2.6, 4.5, 6.8, 15.0]
   push_ratios: [0.1, 6.8]
   seeds: [0, 1, 2]
   stored_runs: docs/reproduction/converged/runs
