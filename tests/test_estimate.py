@@ -65,3 +65,30 @@ def test_a_refined_grown_slab_profile_is_estimated_as_laid_out():
     del cfg["sample"]["compaction"]
     assert run_cost(6.8, 68, cfg, 1.0, 2.0e6)[2] == pytest.approx(
         run_cost(6.8, 68, cfg, 1.0, 2.0e6)[0] * COMPACTION_STEPS / 2.0e6 / 3600.0)
+
+
+def test_a_quarter_ratio_is_estimated_as_its_quarter_packing():
+    """chamber.quarter.from_ratio: the estimate counts the quarter packing the compaction
+    lays out (a quarter of the full chamber's shells), and the quarter test rows a quarter
+    of the full point's cost."""
+    from rootsweep.estimate import run_cost
+    from rootsweep.plan import SweepPlan
+    cfg = yaml.safe_load(open("config/config.yaml"))
+    cfg["chamber"] = {"per_root": 10, "per_d50": 40,
+                      "tip_depth": {"per_root": 1.5, "per_d50": 5},
+                      "quarter": {"from_ratio": 5.0, "test_ratios": [2.6]}}
+    cfg["sample"]["refinement"] = {"per_root": 1.0, "per_d50": 5.0, "factor": 1.5,
+                                   "max_scale": 3.0, "layers": 4}
+    plan = SweepPlan(cfg)
+    cd = plan.chamber_d50(6.8)
+    smp = cfgmod.validate({"sample": plan.intruder_sample(6.8, cd, sector="quarter")})["sample"]
+    n, _, _ = run_cost(6.8, cd, cfg, 1.0, 2.0e6)
+    assert n == grain_count(smp)
+    full = grain_count(cfgmod.validate({"sample": plan.intruder_sample(6.8, cd)})["sample"])
+    from rootsweep.scenes.refinement import shell_layout
+    shells = len(shell_layout(smp)[1])
+    assert n == pytest.approx(full / 4, abs=shells)  # each shell's count rounded once
+    rows = {(stage, what): ch for stage, what, _, ch in estimate(cfg)}
+    n26, ch26, comp26 = run_cost(2.6, plan.chamber_d50(2.6), cfg, 1.0, 2.0e6)
+    q = [v for (stage, what), v in rows.items() if stage == "quarter test"]
+    assert q == [pytest.approx(0.25 * (ch26 + comp26))]
