@@ -135,3 +135,7 @@ def test_a_full_packing_is_refused_as_a_quarter(quarter_packing):
     s, _ = S.compact(smp)
     with pytest.raises(ConfigError, match="x_min, y_min edge"):
         penetrate(s, 1e-3, "growth", 2.0, 1e-3, walls="lateral_servo", sector="quarter")
+    # and a quarter's packing run as a full chamber is refused, naming the sector
+    _, q = quarter_packing
+    with pytest.raises(ConfigError, match="sector = 'quarter'"):
+        penetrate(q, 1e-3, "growth", 2.0, 1e-3, walls="lateral_servo")

@@ -53,7 +53,6 @@ def set_chamber_walls(system, walls, pressure, sector="full"):
         system.walls.fix((0, 2))
 
 
-
 def travel_limit(pen, d_root, d50, gap):
     """The travel limit [m] of a penetration section, for a tip `gap` m above the bottom
     wall: max_travel (per_root D_root or per_d50 D50 by regime), checked to leave its bottom
@@ -229,6 +228,10 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
                 f"{sector!r}")
         inside = inside and wp[4] < z0 < wp[5]
     else:
+        if s.intr[I_AX] == wp[0] and s.intr[I_AY] == wp[2]:
+            raise ConfigError(
+                "the intruder axis lies on the x_min, y_min edge: this is a quarter chamber's "
+                "packing (sample.sector = 'quarter'); run it with sector = 'quarter'")
         inside = wp[0] < s.intr[I_AX] < wp[1] and wp[2] < s.intr[I_AY] < wp[3] and \
             wp[4] < z0 < wp[5]
     if not inside:
