@@ -24,14 +24,21 @@ sample:
   # ones per shell) the coarse shells jam while the mean coordination is still below 1 and
   # were crushed at the loose growth rate (overlap 0.5 R at step 3,756): there the growth
   # slows once any shell touches (scenes/sample.py growth_coordination); below 15 the mean,
-  # as every committed packing was made
-  compaction: {method: growth, growth_shells_from_ratio: 15.0}
+  # as every committed packing was made.
+  # core_servo_from_ratio 15: the 15 packing so made left its refined core at 68.9 kPa of 100
+  # (refused); from 15 on the compaction ends with the core servo, the core's radii scaled by
+  # one factor (a fraction of a percent) until the core carries the pressure
+  # (scenes/sample.py Compaction._core_servo); below 15 none, as every committed packing
+  # checkpoint_every 20,000: the 15 compaction runs about 35 steps a second (198,000 grains)
+  compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
+               checkpoint_every: 20000}
   # the chamber study's refinement (scenes/refinement.py): R_ref = max(1 D_root, 5 D50), then
   # shells 1.5x coarser out to max(3 D50, 0.44 D_root) grains: 3 D50 up to D_root/D50 = 6.8
   # (every committed point), 6.6 D50 at 15, where the coarsest grains are then the same
   # fraction of D_root (0.44) as at 6.8, so the shells look the same from the intruder
   # (593,000 grains at 15 with 3 D50, 198,000 with this; README, "The converged profile");
-  # measured: the 15 packing refused, its core at 68.9 kPa of 100 (the coarse shells arch)
+  # measured: the 15 packing refused, its core at 68.9 kPa of 100 (the coarse shells arch):
+  # hence the core servo above
   refinement: {per_root: 1.0, per_d50: 5.0, factor: 1.5, max_scale: 3.0,
                max_scale_per_root: 0.44, layers: 4}
 chamber:

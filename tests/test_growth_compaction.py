@@ -134,3 +134,46 @@ def test_growth_coordination_by_shells(grown):
     assert len(means) >= 2
     assert S.growth_coordination(s, at) == pytest.approx(max(means), rel=1e-12)
     assert max(means) > mean  # the shells differ: the largest is above the mean
+
+
+def _core_servo_scene(servo):
+    cfg = cfgmod.validate({"sample": {
+        "D_chamber": 0.012, "H_chamber": 0.006, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": 0.02, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
+        "intruder": {"ratio": 3.0, "tip_height": 0.003},
+        "refinement": {"per_root": 1.5, "per_d50": 0.0, "factor": 1.5, "max_scale": 2.25,
+                       "layers": 3, "core_stress_min": 0.5},
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": "growth",
+                       "core_servo_from_ratio": servo}}})
+    smp = cfg["sample"]
+    full = S.growth_cloud(smp)[1]
+    c = S.Compaction(smp)
+    return smp, c.run(), c, full
+
+
+def test_core_servo_brings_the_refined_core_to_the_pressure():
+    """compaction.core_servo_from_ratio: the same scene without it leaves its refined core
+    outside 3 x stress_tol of the pressure (so the servo has work to do); with it the core
+    ends inside that band in equilibrium, its grains (within R_ref of the axis) scaled by one
+    factor of a fraction of a percent, every other grain at its drawn size."""
+    smp0, s0, c0, _ = _core_servo_scene(None)
+    p, band = smp0["pressure"], 3.0 * smp0["stress_tol"] * smp0["pressure"]
+    assert abs(S.refined_core(s0, smp0)[1] - p) > band
+    assert c0.core_scale == 1.0 and c0.stages[-1][0] == "equilibrium"
+    smp, s, c, full = _core_servo_scene(3.0)
+    assert S.by_core_servo(smp) and not S.by_core_servo(dict(smp, refinement=None))
+    assert c.stages[-1][0] == "core servo"
+    assert abs(S.refined_core(s, smp)[1] - p) <= band
+    ok, sig, ub = S.is_equilibrated(s, p, smp["stress_tol"], smp["unbalanced_tol"])
+    assert ok, (sig, ub)
+    assert 0.0 < abs(c.core_scale - 1.0) < smp["compaction"]["core_servo_max"]
+    ratio = s.by_id("rad") / full
+    grown_ = np.abs(ratio - 1.0) > 1e-12
+    # a grain that drifted across R_ref during the servo took part of the factor
+    lo, hi = sorted((1.0, c.core_scale))
+    assert np.all((ratio >= lo * (1 - 1e-12)) & (ratio <= hi * (1 + 1e-12)))
+    assert np.mean(np.isclose(ratio[grown_], c.core_scale, rtol=1e-12, atol=0)) > 0.95
+    core = np.empty(s.n, dtype=bool)
+    core[s.ids] = S.core_grains(s, smp)
+    # the core as it is now (grains drift by a fraction of a radius across R_ref meanwhile)
+    assert np.mean(grown_ == core) > 0.98 and grown_.sum() > 100

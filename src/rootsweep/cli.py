@@ -40,10 +40,33 @@ def _bench(args):
     return 0
 
 
+class _LogLines:
+    """tqdm's output off a terminal (a Snakemake log): each refresh a line of its own, not
+    carriage returns."""
+
+    def __init__(self, stream):
+        self.stream = stream
+
+    def write(self, text):
+        text = text.replace("\r", "").strip()
+        if text:
+            self.stream.write(text + "\n")
+
+    def flush(self):
+        self.stream.flush()
+
+
 def _progress_bar(desc, total=None):
+    """A tqdm bar on stderr: redrawn every second on a terminal; off one, a line every
+    ROOTSWEEP_LOG_SECONDS (default 60; 0: none), the first after that long (so that a
+    long job in a log file is not blind, and a quick one or an error writes nothing)."""
     from tqdm import tqdm
-    return tqdm(desc=desc, total=total, unit="step", unit_scale=True, file=sys.stderr,
-                mininterval=1.0, disable=None)
+    kw = dict(desc=desc, total=total, unit="step", unit_scale=True)
+    if sys.stderr.isatty():
+        return tqdm(file=sys.stderr, mininterval=1.0, **kw)
+    every = float(os.environ.get("ROOTSWEEP_LOG_SECONDS", "60"))
+    return tqdm(file=_LogLines(sys.stderr), mininterval=every, maxinterval=every,
+                delay=every, disable=not every > 0, ascii=True, **kw)
 
 
 def _compact(args):
@@ -59,7 +82,8 @@ def _compact(args):
         from .dem import diagnostics as dg
         bar.update(s.steps - bar.n)
         bar.set_postfix_str(f"{stage}; walls {sig.min() / 1e3:.1f}-{sig.max() / 1e3:.1f} kPa; "
-                            f"porosity {dg.porosity(s):.4f}; unbalanced {ub:.3g}")
+                            f"porosity {dg.porosity(s):.4f}; unbalanced {ub:.3g}",
+                            refresh=False)
 
     from .scenes.checkpoint import checkpoint_path, run_key
     ckpt = checkpoint_path(args.out)
@@ -84,6 +108,7 @@ def _compact(args):
         mask, sigma = refined_core(s, smp)
         attrs["refined_core_stress"] = float(sigma)
         attrs["refined_core_grains"] = int(mask.sum())
+        attrs["core_servo_scale"] = info["core_scale"]  # 1: no core servo
         core = f", refined core {sigma / 1e3:.1f} kPa ({int(mask.sum())} grains)"
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
@@ -144,7 +169,8 @@ def _triaxial(args):
     def progress(sy, rec):
         bar.update(sy.steps - bar.n)
         bar.set_postfix_str(f"axial strain {rec['axial_strain'][-1]:.4f}; s1 "
-                            f"{rec['sigma1'][-1] / 1e3:.1f} kPa; s3 {rec['sigma3'][-1] / 1e3:.1f} kPa")
+                            f"{rec['sigma1'][-1] / 1e3:.1f} kPa; s3 {rec['sigma3'][-1] / 1e3:.1f} kPa",
+                            refresh=False)
 
     if args.periodic:
         from .scenes.periodic_triaxial import run_triaxial_periodic
@@ -195,7 +221,8 @@ def _periodic_sample(cfg, args, tri):
     def progress(s, stage, sig, ub):
         bar.update(s.steps - bar.n)
         bar.set_postfix_str(f"{stage}; cell {sig.min() / 1e3:.1f}-{sig.max() / 1e3:.1f} kPa; "
-                            f"porosity {s.porosity():.4f}; unbalanced {ub:.3g}")
+                            f"porosity {s.porosity():.4f}; unbalanced {ub:.3g}",
+                            refresh=False)
 
     s, info = compact_periodic(smp, args.grains, progress)
     bar.close()
@@ -260,7 +287,8 @@ def _penetrate(args):
         bar.total = total
         bar.update(done - bar.n)
         bar.set_postfix_str(f"depth {rec['depth'][-1] * 1e3:.2f} mm; tip force "
-                            f"{rec['tip_force'][-1]:.3g} N; shaft {rec['shaft_force'][-1]:.3g} N")
+                            f"{rec['tip_force'][-1]:.3g} N; shaft {rec['shaft_force'][-1]:.3g} N",
+                            refresh=False)
 
     from .scenes.checkpoint import checkpoint_path, run_key
     ckpt = checkpoint_path(args.out)

@@ -256,6 +256,26 @@ def growth_coordination(s, smp):
     return float(np.max(z[n > 0] / n[n > 0]))
 
 
+def by_core_servo(smp):
+    """Whether a compaction ends with the core servo (compaction.core_servo_from_ratio): a
+    refined packing with D_root/D50 at or above it."""
+    start = smp["compaction"].get("core_servo_from_ratio")
+    it = smp.get("intruder") or {}
+    return bool(smp.get("refinement")) and start is not None and \
+        float(it.get("ratio", 0.0)) >= float(start)
+
+
+def core_grains(system, smp):
+    """Mask (system order) of the grains within R_ref of the intruder axis: the true-size
+    core the core servo grows."""
+    from .refinement import refinement_radius
+    it = smp.get("intruder") or {}
+    r_ref = refinement_radius(smp["refinement"], it.get("ratio", 0.0) * smp["D50"],
+                              smp["D50"])
+    rho = np.hypot(system.pos[:, 0] - system.intr[I_AX], system.pos[:, 1] - system.intr[I_AY])
+    return rho <= r_ref
+
+
 class Compaction:
     """Runs the protocol; ``progress(system, stage, wall_stress, unbalanced)`` is called
     every chunk.
@@ -316,6 +336,43 @@ class Compaction:
                                 dg.porosity(s)))
             self._start_servo(s)
             st["stage"] = "compact"
+
+    def _core_servo(self, s, st):
+        """One chunk of the core servo (compaction.core_servo_from_ratio): the radii of the
+        grains within R_ref of the axis grow (or shrink) by one common factor, proportional
+        to the refined core's stress deficit over the contact modulus (Kn = Ec R: a relative
+        overlap of the order of sigma / Ec carries sigma), at most core_servo_step per chunk,
+        the walls held at the pressure, until the core's mean stress is within
+        3 x stress_tol of the pressure and the packing is in equilibrium. A local
+        stress-controlled radius expansion (the core's grains change by a fraction of a
+        percent, recorded as core_scale): growth compaction leaves a refined core shielded
+        by its coarse shells (measured at D_root/D50 = 15: 68.9 kPa of 100)."""
+        smp, c = self.smp, self.smp["compaction"]
+        p = smp["pressure"]
+        ok, sig, ub = self._chunk(s, f"core servo, core radii x {st['core_scale']:.6f}")
+        sigma = refined_core(s, smp)[1]
+        st["core_stress"] = float(sigma)
+        if ok and abs(sigma - p) <= 3.0 * smp["stress_tol"] * p:
+            self.stages.append(("core servo", smp["contact"]["phi_c_deg"], s.steps,
+                                dg.porosity(s)))
+            st["stage"] = "done"
+            return
+        cap = c["core_servo_step"]
+        step = min(cap, max(-cap, (p - sigma) / s.law.Ec))
+        scale = st["core_scale"] * (1.0 + step)
+        if abs(scale - 1.0) > c["core_servo_max"]:
+            raise ConfigError(
+                f"sample.compaction.core_servo_from_ratio: the refined core carries "
+                f"{sigma / 1e3:.3g} kPa of the {p / 1e3:g} kPa pressure and would need its "
+                f"radii scaled by {scale:.4f}, beyond compaction.core_servo_max = "
+                f"{c['core_servo_max']}: the coarse shells hold it. Use fewer or finer shells "
+                f"(refinement.factor, max_scale) or raise core_servo_max (allowed (0, 0.05]).")
+        rad = s.by_id("rad")
+        core = np.empty(s.n, dtype=bool)
+        core[s.ids] = core_grains(s, smp)
+        rad[core] *= 1.0 + step
+        s.set_radii(rad)
+        st["core_scale"] = scale
 
     def _start_servo(self, s):
         s.walls.servo(self.smp["pressure"], servo_walls(self.smp))
@@ -397,7 +454,10 @@ class Compaction:
             if self._chunk(s, "friction restored")[0]:
                 self.stages.append(("equilibrium", smp["contact"]["phi_c_deg"], s.steps,
                                     dg.porosity(s)))
-                st["stage"] = "done"
+                st["stage"] = "core" if by_core_servo(smp) else "done"
+                st["core_scale"] = 1.0
+        elif stage == "core":
+            self._core_servo(s, st)
         else:  # pragma: no cover
             raise ValueError(f"compaction: unknown stage {stage!r}")
 
@@ -445,6 +505,7 @@ class Compaction:
                                    elapsed + time.perf_counter() - t0)
                 last = s.steps
             self._advance(s, st)
+        self.core_scale = float(st.get("core_scale", 1.0))
         if self.smp.get("refinement"):
             check_refined_core(s, self.smp)
         self.wall_seconds = elapsed + time.perf_counter() - t0
@@ -492,4 +553,5 @@ def compact(smp, progress=None, checkpoint=None, checkpoint_every=0, checkpoint_
     checkpoint_every chunks, resumed when it holds the same key (info["resumed"])."""
     c = Compaction(smp, progress)
     s = c.run(checkpoint, checkpoint_every, checkpoint_key)
-    return s, {"wall_seconds": c.wall_seconds, "stages": c.stages, "resumed": c.resumed}
+    return s, {"wall_seconds": c.wall_seconds, "stages": c.stages, "resumed": c.resumed,
+               "core_scale": c.core_scale}
