@@ -46,17 +46,22 @@ def test_set_radii_updates_masses_and_the_neighbour_list():
     assert s.skin == pytest.approx(1.3 * skin, rel=1e-12)
 
 
+def _refined_slab(stress_tol, core_stress_min, **compaction):
+    """A refined slab around an intruder (D_root/D50 = 3, 4 D_root wide), grown."""
+    return cfgmod.validate({"sample": {
+        "D_chamber": 0.012, "H_chamber": 0.006, "porosity": 0.45, "porosity_tol": 0.05,
+        "stress_tol": stress_tol, "unbalanced_tol": 0.1, "time_step": "spectral",
+        "safety": 0.8, "intruder": {"ratio": 3.0, "tip_height": 0.003},
+        "refinement": {"per_root": 1.5, "per_d50": 0.0, "factor": 1.5, "max_scale": 2.25,
+                       "layers": 3, "core_stress_min": core_stress_min},
+        "compaction": dict({"friction_start_deg": 10.0, "chunk": 500, "method": "growth"},
+                           **compaction)}})["sample"]
+
+
 @pytest.fixture(scope="module")
 def grown():
     """A refined slab around an intruder (D_root/D50 = 3, 4 D_root wide), compacted by growth."""
-    cfg = cfgmod.validate({"sample": {
-        "D_chamber": 0.012, "H_chamber": 0.006, "porosity": 0.45, "porosity_tol": 0.05,
-        "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
-        "intruder": {"ratio": 3.0, "tip_height": 0.003},
-        "refinement": {"per_root": 1.5, "per_d50": 0.0, "factor": 1.5, "max_scale": 2.25,
-                       "layers": 3, "core_stress_min": 0.75},
-        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": "growth"}}})
-    smp = cfg["sample"]
+    smp = _refined_slab(0.05, 0.75)
     _, full, scale, sides, _ = S.growth_cloud(smp)
     c = S.Compaction(smp)
     seen = {}
@@ -137,15 +142,7 @@ def test_growth_coordination_by_shells(grown):
 
 
 def _core_servo_scene(servo):
-    cfg = cfgmod.validate({"sample": {
-        "D_chamber": 0.012, "H_chamber": 0.006, "porosity": 0.45, "porosity_tol": 0.05,
-        "stress_tol": 0.02, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
-        "intruder": {"ratio": 3.0, "tip_height": 0.003},
-        "refinement": {"per_root": 1.5, "per_d50": 0.0, "factor": 1.5, "max_scale": 2.25,
-                       "layers": 3, "core_stress_min": 0.5},
-        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": "growth",
-                       "core_servo_from_ratio": servo}}})
-    smp = cfg["sample"]
+    smp = _refined_slab(0.02, 0.5, core_servo_from_ratio=servo)
     full = S.growth_cloud(smp)[1]
     c = S.Compaction(smp)
     return smp, c.run(), c, full
