@@ -78,6 +78,9 @@ sweep:
   ratios: [0.03, 0.1, 0.3, 0.5, 1.0, 1.5, 2.6, 4.5, 6.8, 15.0]
   push_ratios: [0.1, 6.8]
   seeds: [0, 1, 2]
+  # seed_ratios 6.8: three packings at 6.8 too (growth and push), so that the pressure and the
+  # growth-vs-push saving there carry a seed spread, not one packing's number
+  seed_ratios: [6.8]
   stored_runs: docs/reproduction/converged/runs
 steady:
   ratio_split: 3.0

@@ -56,6 +56,26 @@ def test_sweep_table_has_an_ensemble_below_seeds_below_only():
     assert not any("_sd0_" in e["path"] for e in t)
 
 
+def test_seed_ratios_make_an_ensemble_above_seeds_below_and_the_estimate_counts_it():
+    from rootsweep.estimate import estimate
+    base = dict(sweep__ratios=[0.1, 2.6, 6.8], sweep__push_ratios=[6.8],
+                sweep__seeds=[0, 1, 2], sweep__seeds_below=1.0)
+    t = SweepPlan(_profile(**base, sweep__seed_ratios=[6.8])).sweep_table()
+    seeds = {(e["mode"], e["ratio"]): sorted(x["seed"] for x in t if
+                                            (x["mode"], x["ratio"]) == (e["mode"], e["ratio"]))
+             for e in t}
+    assert seeds == {("growth", 0.1): [0, 1, 2], ("growth", 2.6): [0],
+                     ("growth", 6.8): [0, 1, 2], ("push", 6.8): [0, 1, 2]}
+    rows = {r[1]: r for r in estimate(_profile(**base, sweep__seed_ratios=[6.8]))
+            if r[0] in ("growth sweep", "push")}
+    plain = {r[1]: r for r in estimate(_profile(**base)) if r[0] in ("growth sweep", "push")}
+    assert "D_root/D50 = 6.8 (3 seeds)" in rows and "D_root/D50 = 6.8" in plain
+    assert rows["D_root/D50 = 6.8 (3 seeds)"][3] == pytest.approx(
+        3 * plain["D_root/D50 = 6.8"][3])
+    with pytest.raises(ValueError, match="sweep.seed_ratios: 4.5 is not one of sweep.ratios"):
+        SweepPlan(_profile(**base, sweep__seed_ratios=[4.5]))
+
+
 def test_density_scale_keeps_the_inertial_number_below_the_target():
     """With sweep.inertial_target: the largest power of 2 <= max_density_scale whose inertial
     number I = (v / D_root) D50 sqrt(s rho / p) stays at or below the target (computed here

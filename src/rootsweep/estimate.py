@@ -9,7 +9,7 @@ steps   = compaction steps (measured on the default profile's packings, per grai
           independent to first order; radius growth: GROWTH_COMPACTION_STEPS) + penetration steps travel / (v dt sqrt(s)), the
           travel the profile's limit (max_travel: an upper bound, runs stop once steady; or
           depth_fraction of the distance to the bottom), s the run's mass scaling
-          (sweep.inertial_target); points below sweep.seeds_below count once per seed
+          (sweep.inertial_target); points below sweep.seeds_below and at sweep.seed_ratios count once per seed
 dt      = dt_ref (D50 / 1 mm) (safety / 0.5)   (dt scales with sqrt(m / Kn), i.e. with D50)
 cost    = grains x steps / (rate per core), in core-hours
 
@@ -27,6 +27,8 @@ FROZEN_COST and ZONE_REACH are measured on the default profile's active-zone run
 """
 
 import math
+
+from .plan.sweep import seeds_at
 
 FROZEN_COST = 0.4   # cost of a frozen grain / an active one (row scan, walls, intruder)
 ZONE_REACH = 2.1   # active grains: within ZONE_REACH x the zone radius of the tip
@@ -172,8 +174,7 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
 
 
 def seeds(ratio, cfg):
-    sw = cfg.get("sweep", {})
-    return len(sw.get("seeds", [0])) if ratio < sw.get("seeds_below", 1.0) else 1
+    return len(seeds_at(ratio, cfg.get("sweep", {})))
 
 
 def estimate(cfg, rate=2.0e6, levers=False):

@@ -12,6 +12,7 @@ k, ``q`` the quarter chamber (sample.sector = quarter; chamber.quarter); step: `
 """
 
 import copy
+import math
 import os
 
 from ..config import validate as validate_sections
@@ -19,6 +20,15 @@ from ..scenes.penetration import density_scale_for, inertial_number
 from ..scenes.refinement import refinement_radius
 from ..scenes.sample import tall_chamber
 from ..workflow import fmt
+
+
+def seeds_at(ratio, sweep):
+    """sample.seed values of the sweep point at D_root/D50 = ratio for a profile's sweep
+    section: sweep.seeds below seeds_below (default 1) and at seed_ratios, else [0]."""
+    seeds = [int(k) for k in sweep.get("seeds", [0])]
+    ensemble = float(ratio) < float(sweep.get("seeds_below", 1.0)) or any(
+        math.isclose(float(ratio), float(r)) for r in sweep.get("seed_ratios", []))
+    return seeds if ensemble else [0]
 
 STEP_TOKEN = {"gershgorin": "s", "spectral": "sp"}
 STEP_KIND = {v: k for k, v in STEP_TOKEN.items()}
@@ -93,6 +103,12 @@ class SweepPlan:
         self.stored_runs = sw.get("stored_runs")
         self.seeds = [int(k) for k in sw.get("seeds", [0])]
         self.seeds_below = float(sw.get("seeds_below", 1.0))
+        self.seed_ratios = [float(r) for r in sw.get("seed_ratios", [])]
+        for r in self.seed_ratios:
+            if not any(math.isclose(r, float(x)) for x in sw["ratios"]):
+                raise ValueError(f"sweep.seed_ratios: {r:g} is not one of sweep.ratios "
+                                 f"{sw['ratios']} (a seed ensemble of a point the sweep "
+                                 f"does not run)")
         self.sens = config["sensitivity"]
         tc = fmt(config["triaxial"]["chamber_per_d50"])
         self.plain = f"results/packings/plain_c{tc}.h5"
@@ -132,9 +148,9 @@ class SweepPlan:
     # ---- the sweep
     def seeds_at(self, ratio):
         """Packings (sample.seed values) of a sweep point: an ensemble below seeds_below,
-        where one packing's grains decide the answer; the profile's own packing (seed 0)
-        above."""
-        return self.seeds if float(ratio) < self.seeds_below else [0]
+        where one packing's grains decide the answer, and at sweep.seed_ratios (a point
+        whose seed spread is measured); the profile's own packing (seed 0) elsewhere."""
+        return seeds_at(ratio, self.config["sweep"])
 
     def density_scale_at(self, ratio, velocity=None):
         """Mass scaling of a run: penetration.density_scale, or with sweep.inertial_target
