@@ -148,29 +148,63 @@ def _core_servo_scene(servo):
     return smp, c.run(), c, full
 
 
-def test_core_servo_brings_the_refined_core_to_the_pressure():
-    """compaction.core_servo_from_ratio: the same scene without it leaves its refined core
-    outside 3 x stress_tol of the pressure (so the servo has work to do); with it the core
-    ends inside that band in equilibrium, its grains (within R_ref of the axis) scaled by one
-    factor of a fraction of a percent, every other grain at its drawn size."""
-    smp0, s0, c0, _ = _core_servo_scene(None)
+def test_core_servo_reloads_an_unloaded_core():
+    """The core servo's stage on a core unloaded by construction: the unservoed packing's
+    core radii shrunk by 0.2 %, ten times the relative overlap sigma / Ec = 2e-4 that carries
+    100 kPa, so that its grains barely touch (the core at a small fraction of the pressure,
+    whatever the packing's realization). The servo grows them back by one factor, within
+    core_servo_max, until the core is within 3 x stress_tol of the pressure in
+    equilibrium; the grains outside the core keep their drawn sizes (but for the few that
+    drift across R_ref meanwhile)."""
+    smp0, s, c0, full = _core_servo_scene(None)
     p, band = smp0["pressure"], 3.0 * smp0["stress_tol"] * smp0["pressure"]
-    assert abs(S.refined_core(s0, smp0)[1] - p) > band
     assert c0.core_scale == 1.0 and c0.stages[-1][0] == "equilibrium"
+    smp = dict(smp0, compaction=dict(smp0["compaction"], core_servo_from_ratio=3.0))
+    core = np.empty(s.n, dtype=bool)
+    core[s.ids] = S.core_grains(s, smp)  # by particle id
+    rad = s.by_id("rad")
+    rad[core] *= 0.998
+    s.set_radii(rad)
+    s.run(1)  # the forces of the shrunk radii
+    assert S.refined_core(s, smp)[1] < 0.3 * p
+    c = S.Compaction(smp)
+    st = {"stage": "core", "core_scale": 1.0}
+    while st["stage"] != "done":
+        c._core_servo(s, st)
+    assert c.stages[-1][0] == "core servo"
+    assert abs(S.refined_core(s, smp)[1] - p) <= band
+    ok, sig, ub = S.is_equilibrated(s, p, smp["stress_tol"], smp["unbalanced_tol"])
+    assert ok, (sig, ub)
+    # it regrew the core (the shrink took 0.2 %), by less than core_servo_max
+    assert 1.0 < st["core_scale"] < 1.0 + smp["compaction"]["core_servo_max"]
+    ratio = s.by_id("rad") / full
+    # grains that drifted across R_ref meanwhile took part of the factor, the rest all of
+    # it (grains drift by a fraction of a radius while the servo runs)
+    assert np.mean(ratio[~core] != 1.0) < 0.02
+    assert np.mean(np.abs(ratio[core] - 0.998 * st["core_scale"]) > 1e-12) < 0.05
+
+
+def test_core_servo_ends_the_compaction_when_switched_on():
+    """compaction.core_servo_from_ratio in the protocol: the compaction ends with the core
+    servo's stage, the refined core within 3 x stress_tol of the pressure in equilibrium,
+    only core grains changed, all by one factor of at most core_servo_max (1.0 when the core
+    already carried the pressure)."""
     smp, s, c, full = _core_servo_scene(3.0)
+    p, band = smp["pressure"], 3.0 * smp["stress_tol"] * smp["pressure"]
     assert S.by_core_servo(smp) and not S.by_core_servo(dict(smp, refinement=None))
     assert c.stages[-1][0] == "core servo"
     assert abs(S.refined_core(s, smp)[1] - p) <= band
     ok, sig, ub = S.is_equilibrated(s, p, smp["stress_tol"], smp["unbalanced_tol"])
     assert ok, (sig, ub)
-    assert 0.0 < abs(c.core_scale - 1.0) < smp["compaction"]["core_servo_max"]
+    assert abs(c.core_scale - 1.0) <= smp["compaction"]["core_servo_max"]
     ratio = s.by_id("rad") / full
-    grown_ = np.abs(ratio - 1.0) > 1e-12
-    # a grain that drifted across R_ref during the servo took part of the factor
     lo, hi = sorted((1.0, c.core_scale))
     assert np.all((ratio >= lo * (1 - 1e-12)) & (ratio <= hi * (1 + 1e-12)))
-    assert np.mean(np.isclose(ratio[grown_], c.core_scale, rtol=1e-12, atol=0)) > 0.95
-    core = np.empty(s.n, dtype=bool)
-    core[s.ids] = S.core_grains(s, smp)
-    # the core as it is now (grains drift by a fraction of a radius across R_ref meanwhile)
-    assert np.mean(grown_ == core) > 0.98 and grown_.sum() > 100
+    grown_ = np.abs(ratio - 1.0) > 1e-12
+    if c.core_scale != 1.0:
+        assert np.mean(np.isclose(ratio[grown_], c.core_scale, rtol=1e-12, atol=0)) > 0.95
+        core = np.empty(s.n, dtype=bool)
+        core[s.ids] = S.core_grains(s, smp)
+        assert np.mean(grown_ == core) > 0.98 and grown_.sum() > 100
+    else:
+        assert not grown_.any()

@@ -163,27 +163,37 @@ def test_region_stress_and_the_refined_core_check(dense_frictional):
         check_refined_core(shrunk, smp)
 
 
-def test_region_stress_counts_a_symmetry_planes_contacts(dense_frictional):
-    """A region against a wall: without its wall contacts the grain-centred Love-Weber sum
-    misses the load the wall carries; with the wall taken as a symmetry plane (its contact
-    = the mirror grain's, f times the centre's distance to the plane) the region carries
-    the pressure again. A quarter chamber's core lies
-    against two such planes (scenes/sample.py refined_core)."""
+def test_region_stress_counts_a_symmetry_planes_contacts():
+    """A region against a wall, analytically: a simple cubic lattice (5 x 5 x 5 grains of
+    radius R, spacing a = 2R - delta) in a box whose walls overlap the outer grains by
+    delta, so that every contact, grain or wall, carries the same force F (a wall contact
+    has the stiffness of a contact with an equal grain). An interior grain's grain-centred
+    Love-Weber load is 6 x F a / 2; one against x_min has 5 grain contacts (5/6 of it)
+    and, with x_min taken as a symmetry plane, the mirror grain's half, F (R - delta):
+    3 F a - F delta / 2 in all, 1 - delta / (6 a) of the interior's. A quarter chamber's
+    core lies against two such planes (scenes/sample.py refined_core)."""
     from rootsweep.dem import diagnostics as dg
     from rootsweep.dem.system import System, Walls
-    d = dense_frictional
-    s = System(d["pos"], d["rad"], walls=Walls(pos=d["walls"].copy()), hist_pairs=d["hist"])
-    n = dg.porosity(s)
-    lo = s.walls.pos[0::2]
-    hi = s.walls.pos[1::2]
-    # a slab two grains thick against x_min, away from the other walls
-    slab = (s.pos[:, 0] - lo[0] < 2e-3)
-    for ax in (1, 2):
-        slab &= (s.pos[:, ax] - lo[ax] > 2e-3) & (hi[ax] - s.pos[:, ax] > 2e-3)
-    assert slab.sum() > 40
-    without = dg.region_mean_stress(s, slab, n)
-    with_plane = dg.region_mean_stress(s, slab, n, planes=(0,))
-    # measured 98.3 kPa with the plane, 88.8 without: the wall carries a tenth of a slab two
-    # grains thick; 5 % separates the right sum from the one without it (or with it twice)
-    assert with_plane == pytest.approx(1e5, rel=0.05)
-    assert without < 0.95 * with_plane
+    r, delta, n = 5e-4, 5e-7, 5
+    a = 2.0 * r - delta
+    idx = np.array([(i, j, k) for i in range(n) for j in range(n) for k in range(n)])
+    pos = (r - delta) + a * idx.astype(float)
+    side = 2.0 * (r - delta) + a * (n - 1)
+    s = System(pos, np.full(len(pos), r), walls=Walls.box(0.0, np.full(3, side)))
+    pi, pw, ov, fm = dg.wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
+    fn = dg.contact_table(s)["normal_force"]
+    assert np.allclose(ov, delta, rtol=1e-6) and np.allclose(fm, fn[0], rtol=1e-6)
+    assert np.allclose(fn, fn[0], rtol=1e-6) and len(fn) == 3 * n * n * (n - 1)
+    ids = idx[s.ids]  # the lattice index of each grain in the system's (internal) order
+    middle = np.all((ids[:, 1:] >= 1) & (ids[:, 1:] <= n - 2), axis=1)
+    first, interior = middle & (ids[:, 0] == 0), middle & (ids[:, 0] == 2)
+    porosity = dg.porosity(s)
+    ref = dg.region_mean_stress(s, interior, porosity)
+    assert ref > 0
+    assert dg.region_mean_stress(s, first, porosity) == pytest.approx(ref * 5 / 6, rel=1e-9)
+    assert dg.region_mean_stress(s, first, porosity, planes=(0,)) == pytest.approx(
+        ref * (1.0 - delta / (6.0 * a)), rel=1e-9)
+    # a plane the region does not touch adds nothing; an interior region has no plane term
+    assert dg.region_mean_stress(s, first, porosity, planes=(1, 2)) == pytest.approx(
+        ref * 5 / 6, rel=1e-9)
+    assert dg.region_mean_stress(s, interior, porosity, planes=(0, 1)) == ref
