@@ -1,6 +1,9 @@
 # Smoke profile: the whole DAG on tiny scenes (a few hundred grains), run by CI end to end.
 # Numbers from it test the plumbing, not the physics.
-threads: 2
+# threads 1: the smoke's scenes (a few hundred grains) gain nothing from a second thread,
+# so `-j2` runs two jobs at once instead of one (results are identical for 1 and 2
+# threads: tests/test_determinism.py)
+threads: 1
 sample:
   D50: 0.001
   porosity: 0.44

@@ -101,10 +101,8 @@ class SweepPlan:
         sw = config["sweep"]
         # committed run files (sweep.stored_runs): a run found there is an input, not a job
         self.stored_runs = sw.get("stored_runs")
-        self.seeds = [int(k) for k in sw.get("seeds", [0])]
-        self.seeds_below = float(sw.get("seeds_below", 1.0))
-        self.seed_ratios = [float(r) for r in sw.get("seed_ratios", [])]
-        for r in self.seed_ratios:
+        # seeds are read where needed (seeds_at); only seed_ratios is checked here
+        for r in (float(x) for x in sw.get("seed_ratios", [])):
             if not any(math.isclose(r, float(x)) for x in sw["ratios"]):
                 raise ValueError(f"sweep.seed_ratios: {r:g} is not one of sweep.ratios "
                                  f"{sw['ratios']} (a seed ensemble of a point the sweep "
