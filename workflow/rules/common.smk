@@ -14,7 +14,6 @@ REP = PLAN.representation
 SAFETY = PLAN.safety
 MSCALE = PLAN.density_scale
 STEP = PLAN.step
-SEEDS = PLAN.seeds
 SENS = PLAN.sens
 SVE = PLAN.sve
 SVE_IN_MAIN = PLAN.sve_in_main
