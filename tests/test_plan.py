@@ -197,7 +197,7 @@ def test_stored_runs_are_inputs_not_jobs(tmp_path):
                                              for r in p.point_runs(0.1)]
     assert all(len(g) == 5 and g[0][0].startswith("results/runs/") for g in groups[1:])
     point = p.point_runs(0.1)
-    assert len(point) == 2 * len(p.seeds_at(0.1)) and all("_r0.1_" in r for r in point)
+    assert len(point) == 2 * len(p.config["sweep"]["seeds"]) and all("_r0.1_" in r for r in point)
     with pytest.raises(ValueError, match="not a ratio of sweep.ratios"):
         p.point_runs(0.7)
 
