@@ -2,7 +2,7 @@
 # chamber study found, applied to the sweep. D_chamber = max(20 D_root, 136 D50) (the paper's
 # sizes: at D_root/D50 = 0.1 the two boundary types agree at 136 D50, +2.6 +/- 1.6 % on one
 # packing; at 6.8 they close to 12 % at 20 D_root), in the study's slabs (the tip
-# max(1.5 D_root, 5 D50) below the top, the top held at the sample pressure), refined with
+# max(1.5 D_root, 5 D50) below the top, the top rigid where the compaction left it), refined with
 # R_ref = max(1 D_root, 5 D50) (the cheapest R_ref inside the seed spread, at both ratios),
 # every packing compacted by radius growth. README, "The converged profile".
 #
@@ -53,7 +53,7 @@ chamber:
   # converged profile")
   quarter: {from_ratio: null, test_ratios: [2.6, 4.5, 6.8]}
 penetration:
-  # constant-stress side walls at the sample pressure, base fixed, top held (BC1-like): at
+  # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
   # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,
   # and the bound that reaches a steady pressure (README, "Chamber convergence")
   walls: lateral_servo

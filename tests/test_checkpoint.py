@@ -18,7 +18,7 @@ from rootsweep import packing, store
 from rootsweep.scenes.sample import compact
 
 SERIES = ("depth", "tip_force", "shaft_force", "pressure", "tip_contacts", "shaft_contacts",
-          "kinetic_energy", "max_overlap", "wall_stress", "frozen_fraction",
+          "kinetic_energy", "max_overlap", "wall_stress", "wall_position", "frozen_fraction",
           "tip_contact_force", "tip_contact_record", "time")
 
 
@@ -186,3 +186,23 @@ def test_compaction_resumed_in_process_in_each_stage(tmp_path):
     assert any(st == "lower" and k > 0 for st, k in stages), stages
     assert s.state_sha256() == ref.state_sha256() and s.steps == ref.steps
     assert load_compaction(ckpt, "other settings") is None
+
+
+@pytest.mark.parametrize("walls", ["fixed", "lateral_servo"])
+def test_wall_positions_recorded(intruder_packing, walls):
+    """The run records every wall's position (the servo walls' travel is the far field's
+    give): rigid walls and the fixed base and top of 'lateral_servo' stay exactly where the
+    packing left them, the servo side walls move, and the last record is the system's
+    final state."""
+    from rootsweep.scenes.penetration import penetrate
+    s = packing.from_dataset(store.read(intruder_packing), max_overlap=0.75)
+    start = s.walls.pos.copy()
+    r = penetrate(s, 1e-3, "growth", 2.0, 0.4e-3, 20, walls, 1e5)
+    wp = r["records"]["wall_position"]
+    assert wp.shape == (len(r["records"]["time"]), 6)
+    assert np.array_equal(wp[-1], r["system"].walls.pos)
+    still = range(6) if walls == "fixed" else (4, 5)
+    for w in still:
+        assert np.all(wp[:, w] == start[w]), w
+    if walls == "lateral_servo":
+        assert all(np.ptp(wp[:, w]) > 0.0 for w in range(4))

@@ -324,6 +324,8 @@ def _penetrate(args):
         "max_overlap": ("time", rec["max_overlap"], {"units": "1",
                         "long_name": "largest overlap in the last step / the smaller radius (grain-grain, chain) or the grain radius (rigid surfaces)"}),
         "wall_stress": (("time", "wall"), rec["wall_stress"], {"units": "Pa"}),
+        "wall_position": (("time", "wall"), rec["wall_position"], {"units": "m", "long_name":
+                          "wall position at the record (servo walls move; rigid ones do not)"}),
         "frozen_fraction": ("time", rec["frozen_fraction"], {"units": "1", "long_name":
                             "fraction of the grains frozen (active zone) at the record"}),
         "tip_contact_force": ("contact", r["tip_contact_force"], {"units": "N"}),

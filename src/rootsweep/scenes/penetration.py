@@ -251,6 +251,8 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     if checkpoint is not None and checkpoint_every > 0:
         from . import checkpoint as ck
         resumed = ck.load(checkpoint, checkpoint_key, s.max_overlap)
+        if resumed is not None and "wall_position" not in resumed[2]:
+            resumed = None  # written before the walls' positions were recorded: start afresh
     area = frac * math.pi * d_root ** 2 / 4.0  # the simulated part of the tip's area
     if resumed is None:
         _set_up(s, d50, mode, velocity, d_root, walls, pressure, representation,
@@ -261,7 +263,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
                     z0=z0, gap0=gap0, density_scale=density_scale)
         rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
                                "shaft_contacts", "kinetic_energy", "max_overlap",
-                               "frozen_fraction", "wall_stress")}
+                               "frozen_fraction", "wall_stress", "wall_position")}
         tip_forces, tip_time = [], []
     else:
         s, loop, rec, tip_forces, tip_time = resumed
@@ -291,6 +293,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         rec["max_overlap"].append(float(s.info[0]))
         rec["frozen_fraction"].append(s.frozen_fraction)
         rec["wall_stress"].append(dg.wall_stresses(s).copy())
+        rec["wall_position"].append(s.walls.pos.copy())  # servo walls' travel: the far field's give
         f = tip_contact_forces(s)
         tip_forces.append(f)
         tip_time.append(np.full(len(f), len(rec["time"]) - 1))
