@@ -102,6 +102,10 @@ analysis:
   # stored_report's pile-line angle: the periodic cell of these grains at porosity 0.41
   # (`snakemake -j2 triaxial_sizes`, committed)
   stored_triaxial: docs/reproduction/triaxial_sizes/tests/periodic_n8000_p0.41_s0.h5
+  # stored_report's Fig. 7 and <F_tip>/<F_particles>: the profile's plain packing of the same
+  # grains (`snakemake -j2 results/packings/plain_c12.h5 --configfile config/converged.yaml`,
+  # committed with its log)
+  stored_packing: docs/reproduction/converged/packing/plain_c12.h5
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

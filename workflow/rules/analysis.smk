@@ -122,6 +122,8 @@ rule stored_report:
         chamber_study=config["analysis"].get("chamber_study", []),
         # the pile line's friction angle: a stored periodic-cell test of the same grains
         triaxial=config["analysis"].get("stored_triaxial", []),
+        # Fig. 7's packing: a stored plain packing of the same grains (committed, small)
+        packing=config["analysis"].get("stored_packing", []),
     output:
         sweep="results/stored/sweep.h5",
         figures=directory("results/stored/figures"),

@@ -4,7 +4,8 @@ whatever points are stored so far (the full analysis needs every point: rule ana
 
 Expects: input.runs (the stored run files), input.bench (their benchmark TSVs),
 input.chamber_study (stored chamber-study analyses), input.triaxial (a stored periodic
-triaxial test whose peak angle the pile line uses; optional), output.sweep, output.figures (a
+triaxial test whose peak angle the pile line uses; optional), input.packing (a stored plain
+packing for Fig. 7 and <F_tip>/<F_particles>; optional), output.sweep, output.figures (a
 folder), output.report, params (reduction_ratios, force_ratios, steady, fig8_ratios), log[0].
 """
 from pathlib import Path
@@ -20,7 +21,8 @@ with logged(sm) as log:
     if not runs:
         raise ValueError("stored_report: no stored run (sweep.stored_runs holds none of the "
                          "profile's runs; store a point first: workflow/scripts/store_point.py)")
-    ds = analyse(runs, out_path=sm.output.sweep,
+    packing = (as_list(named(sm.input, "packing")) or [None])[0]
+    ds = analyse(runs, packing_path=packing, out_path=sm.output.sweep,
                  reduction_ratios=tuple(sm.params.reduction_ratios),
                  force_ratios=tuple(sm.params.force_ratios),
                  steady=dict(sm.params.steady or {}),
@@ -31,6 +33,8 @@ with logged(sm) as log:
     names = plots.FIGURE_NAMES
     plots.fig5_sensitivity(sm.output.sweep, folder / names["fig5"])
     plots.fig6_force_pressure(sm.output.sweep, folder / names["fig6"])
+    if packing is not None:
+        plots.fig7_contact_forces(packing, folder / names["fig7"], sm.output.sweep)
     plots.fig8_growth_vs_push(runs, folder / names["fig8"], tuple(sm.params.fig8_ratios),
                               sm.output.sweep)
     plots.fig_speed(sm.output.sweep, folder / names["speed"])
