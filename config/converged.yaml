@@ -62,6 +62,9 @@ penetration:
   time_step: spectral
   safety: 0.8
   max_overlap: 0.75
+  # measured since (docs/reproduction/plateau/): at 6.8 the start-up transient ends after
+  # about 2.5 D_root of travel (flat at 15.7-16.1 MPa to 6 D_root), so 3 D_root leaves the
+  # steady window in its tail, about 10 % low: 5-6 D_root wanted (not changed yet: cost)
   # 3 D_root of travel (the pressure at 6.8 still rises 5 % per 0.75 D_root after 1.25 D_root
   # in the study's slabs) and 3 D_root of soil left below the tip (the base's share fell from
   # +26 % to +5 % at 20 D_root going from 0.75 to 3 D_root); 30 D50 / 3 D50 below D_root/D50 = 1
