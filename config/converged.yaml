@@ -62,19 +62,20 @@ penetration:
   time_step: spectral
   safety: 0.8
   max_overlap: 0.75
-  # measured since (docs/reproduction/plateau/): at 6.8 the start-up transient ends after
-  # about 2.5 D_root of travel (flat at 15.7-16.1 MPa to 6 D_root), so 3 D_root leaves the
-  # steady window in its tail, about 10 % low: 5-6 D_root wanted (not changed yet: cost)
-  # 3 D_root of travel (the pressure at 6.8 still rises 5 % per 0.75 D_root after 1.25 D_root
-  # in the study's slabs) and 3 D_root of soil left below the tip (the base's share fell from
-  # +26 % to +5 % at 20 D_root going from 0.75 to 3 D_root); 30 D50 / 3 D50 below D_root/D50 = 1
+  # measured (docs/reproduction/plateau/): at 6.8 the start-up transient ends after about
+  # 2.5 D_root of travel (flat at 15.7-16.1 MPa to 6 D_root), so the former 3 D_root left the
+  # steady window in its tail, about 10 % low; 3 D_root of soil left below the end of travel
+  # (the base's share fell from +26 % to +5 % at 20 D_root going from 0.75 to 3 D_root; no
+  # base effect in any run with >= 3.75 D_root below the tip); 30 D50 / 3 D50 below 3
   # ratio_split 3 (the default profile: 1): below D_root/D50 = 3 the travel, its margin and
   # the steady window are in D50, since the tip's fluctuations are set by the grains: at 1 a
   # 1 D_root window is one grain (measured: a run "steady" over 1 D50 with a +41 % trend,
   # one grain passing the tip)
-  max_travel: {per_root: 3.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0,
+  # 5 D_root of travel from D_root/D50 = 3 on (was 3): the stop rule below needs a steady
+  # window of 2 D_root, which at 6.8 first passes at 3.9 D_root (long6's series replayed)
+  max_travel: {per_root: 5.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0,
                ratio_split: 3.0}
-  stop: {check_every: 10, min_travel_d50: 15.0, ratio_split: 3.0}
+  stop: {check_every: 10, min_travel_root: 2.0, min_travel_d50: 15.0, ratio_split: 3.0}
 sweep:
   # 0.5, 1.5 and 4.5 beside the issue's list: four points below 1 (three leave the slope one
   # degree of freedom: +/- 3.6 measured) and four above (1 itself belongs to neither regime)
@@ -85,9 +86,13 @@ sweep:
   # growth-vs-push saving there carry a seed spread, not one packing's number
   seed_ratios: [6.8]
   stored_runs: docs/reproduction/converged/runs
+# min_travel_root 2 (was 1): at 6.8 the start-up transient lasts ~2.5 D_root and ends in a
+# slow rise (6-7 % over its last 1.5 D_root) that a 1 D_root window passes at p > 0.05; a
+# 2 D_root window of a 3 D_root run reaches back into the steep part and fails the trend test,
+# while the 6 D_root run's window passes (tests/test_steady_state.py, committed series)
 steady:
   ratio_split: 3.0
-  min_travel_root: 1.0
+  min_travel_root: 2.0
   min_travel_d50: 15.0
   alpha: 0.05
   trend_tol: 0.05
