@@ -1,5 +1,7 @@
 """The steady-state rule and block-averaged uncertainty on synthetic signals."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -139,3 +141,86 @@ def test_rule_from_config_names_unknown_keys():
     assert SteadyRule.from_config({"trend_tol": 0.1}).trend_tol == 0.1
     with pytest.raises(ValueError, match="trend_toll"):
         SteadyRule.from_config({"trend_toll": 0.1})
+
+
+# ---- the converged profile's rule against a start-up transient that ends in a slow rise
+# (docs/reproduction/plateau/: at D_root/D50 = 6.8 the tip pressure rises for ~2.5 D_root,
+# its last 1.5 D_root by 6-7 %, then stays flat to 6 D_root)
+
+import pathlib  # noqa: E402
+
+import xarray as xr  # noqa: E402
+import yaml  # noqa: E402
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+PLATEAU = REPO / "docs" / "reproduction" / "plateau"
+RUN = "growth_r6.8_c136{}_v1_analytic_sp0.8_m1.h5"
+
+
+def _converged():
+    """(steady rule, stop rule) of config/converged.yaml."""
+    cfg = yaml.safe_load((REPO / "config" / "converged.yaml").read_text())
+    stop = dict(cfg["penetration"]["stop"])
+    stop.pop("check_every")
+    return SteadyRule.from_config(cfg["steady"]), SteadyRule.from_config(stop)
+
+
+def _old_rule(rule):
+    """The rule as it was before the plateau runs: a 1 D_root window."""
+    return dataclasses.replace(rule, min_travel_root=1.0)
+
+
+def _run(folder, seed=""):
+    with xr.open_dataset(PLATEAU / folder / RUN.format(seed), engine="h5netcdf") as ds:
+        return (ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"]),
+                float(ds.attrs["D50"]))
+
+
+def test_converged_rule_refuses_a_saturating_rise_over_3_root_not_over_6():
+    """p = P (1 - exp(-x / 0.6 D_root)) (within 1.5 % of P from 2.5 D_root on, as measured at
+    6.8) plus AR(1) noise of the measured plateau's size and memory (4 % of P, lag-1
+    correlation 0.97 at 1,000 records over 6 D_root; long6/). Over 3 D_root the former 1 D_root
+    window passed about half of 100 realizations with a mean 3-6 % low; the converged rule
+    refuses every one. Over 6 D_root it accepts at least 85 of 100 (its level, 5 %, plus the
+    realizations whose window starts inside the last 1.5 % of the rise), every accepted mean
+    within 4 % of P (6 blocking SEMs at most)."""
+    rule, _ = _converged()
+    d_root, d50, plateau = 6.8e-3, 1e-3, 15.7
+    rng = np.random.default_rng(16)
+    x = np.linspace(0.0, 6.0, 1000)
+    short = x <= 3.0
+    old_pass = new_pass_short = pass_long = 0
+    for _ in range(100):
+        y = plateau * (1.0 - np.exp(-x / 0.6)) + plateau * ar1(len(x), 0.97, 0.04, rng)
+        old_pass += steady_test(x[short] * d_root, y[short], d_root, d50,
+                                _old_rule(rule))["steady"]
+        new_pass_short += steady_test(x[short] * d_root, y[short], d_root, d50, rule)["steady"]
+        r = steady_test(x * d_root, y, d_root, d50, rule)
+        if r["steady"]:
+            pass_long += 1
+            assert abs(r["mean"] / plateau - 1.0) < 0.04
+    assert old_pass >= 30 and new_pass_short == 0 and pass_long >= 85
+
+
+def test_committed_transient_tails_fail_and_the_plateau_passes():
+    """The committed 6.8 series under config/converged.yaml's rule: the former profile's
+    packing 0 (3 D_root of travel, profile3/) and the core-servo test (2.5 D_root,
+    core_servo/) passed the former 1 D_root window inside the transient's tail; both fail now.
+    The 6 D_root run (long6/) passes with a mean within 2 % of its last 2 D_root's, and the
+    stop rule replayed on its records (every 10, as penetration.stop checks) stops after the
+    transient (3.5-5 D_root) with a mean within 3 % of that plateau."""
+    rule, stop = _converged()
+    for folder in ("profile3", "core_servo"):
+        x, y, d_root, d50 = _run(folder)
+        assert steady_test(x, y, d_root, d50, _old_rule(rule))["steady"], folder
+        assert not steady_test(x, y, d_root, d50, rule)["steady"], folder
+    x, y, d_root, d50 = _run("long6")
+    travel = x - x[0]
+    plateau = y[travel >= travel[-1] - 2.0 * d_root].mean()
+    r = steady_test(x, y, d_root, d50, rule)
+    assert r["steady"] and abs(r["mean"] / plateau - 1.0) < 0.02
+    stopped = next(n for n in range(10, len(x) + 1, 10)
+                   if steady_test(x[:n], y[:n], d_root, d50, stop)["steady"])
+    r = steady_test(x[:stopped], y[:stopped], d_root, d50, stop)
+    assert 3.5 <= travel[stopped - 1] / d_root <= 5.0
+    assert abs(r["mean"] / plateau - 1.0) < 0.03
