@@ -137,6 +137,23 @@ def test_trend_slope_and_level_under_correlated_noise():
     assert rejected / 400 < 0.10
 
 
+def test_trend_ci_covers_the_true_ramp_95_percent_of_the_time():
+    """The trend's 95 % half-width (trend_ci, the test's resolution): over 1,000 ramps of
+    +10 % with AR(1) noise (phi = 0.5, 20 % of the mean; batches of 100 records, so their
+    means are nearly independent) the interval trend +/- trend_ci holds the true ramp in
+    95 +/- 2 % (3 binomial SEs) of them; a normal quantile in place of t with 8 degrees of
+    freedom would cover 91 %, a half-width off by sqrt(2) 99.6 % or 83 %."""
+    rng = np.random.default_rng(17)
+    x = np.linspace(0.0, 1.0, 1000)
+    ramp, covered = 0.10, 0
+    for _ in range(1000):
+        y = 10.0 * (1.0 + ramp * (x - 0.5)) + ar1(1000, 0.5, 2.0, rng)
+        r = trend_test(x, y)
+        assert r["trend_ci"] > 0.0
+        covered += abs(r["trend"] - ramp) <= r["trend_ci"]
+    assert 0.93 <= covered / 1000 <= 0.97
+
+
 def test_rule_from_config_names_unknown_keys():
     assert SteadyRule.from_config({"trend_tol": 0.1}).trend_tol == 0.1
     with pytest.raises(ValueError, match="trend_toll"):

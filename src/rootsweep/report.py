@@ -270,7 +270,9 @@ def run_rows(ds):
                      str(int(sub["run_seed"])),
                      "steady" if bool(sub["steady"]) else f"**not steady** "
                                                           f"({sub['steady_reason'].values})",
-                     f"{100 * float(sub['steady_trend']):+.1f} %",
+                     f"{100 * float(sub['steady_trend']):+.1f}" + (
+                         f" ± {100 * float(sub['steady_trend_ci']):.1f}"
+                         if "steady_trend_ci" in sub else "") + " %",
                      f"{float(sub['window_D_root']):.2f} D_root / "
                      f"{float(sub['window_D50']):.3g} D50",
                      f"{float(sub['travel_D_root']):.2f} D_root",
@@ -425,10 +427,14 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "`analysis/steady_state.py`, thresholds in the sweep file's `config`). Only "
                   "these enter the table above, the fits and the headline numbers; a point "
                   "below D_root/D50 = 1 is the mean over its steady packings (seeds). Trend: "
-                  "change of the fitted line across the window, relative to the mean. A "
+                  "change of the fitted line across the window, relative to the mean, with "
+                  "its 95 % half-width: the test's resolution (a ramp well inside it passes; "
+                  "where it exceeds 100 %, below D_root/D50 = 1, the window cannot tell a "
+                  "flat series from a steep ramp and its verdict says only that none was "
+                  "seen). A "
                   "largest overlap above 0.3 R is flagged: the soft contacts (Ec = 5e8 Pa) are "
                   "then far from the rigid-grain limit.", "",
-                  _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend", "window",
+                  _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)", "window",
                           "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")

@@ -31,6 +31,12 @@ second half. ``steady_test`` therefore tests the window it leaves (``SteadyRule`
    ``alpha``) *and* |trend| exceeds ``trend_tol``. The significance test alone would, on a long enough record, reject a drift of
    0.1 % that no one cares about; the tolerance alone would reject pure noise. A ramp of
    30 % over the window with correlated noise fails both (tests/test_steady_state.py).
+
+The trend's 95 % confidence half-width, ``trend_ci`` = t(0.975, batches - 2) x slope_se x
+L / mean, is the test's resolution: a ramp much smaller than it passes whatever its size
+relative to ``trend_tol``. It is reported beside every verdict (report, sweep file), since
+a window on a grain-scale signal (D_root/D50 < 1: 100-300 % measured) cannot tell a flat
+series from a steep ramp, and its "steady" says only that no ramp was seen.
 """
 
 import dataclasses
@@ -129,13 +135,14 @@ def trend_test(x, y, batches=10):
     freedom (scipy.stats.linregress), holds its level for correlated noise, where a test on
     the raw records with an estimated correlation time does not (blocking underestimates
     long correlation times in short windows). Returns dict: slope, slope_se, t, p_value,
-    trend (change of the line across the window / mean of y), batches."""
+    trend (change of the line across the window / mean of y), trend_ci (its 95 %
+    half-width), batches."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     n = len(y)
     nb = min(int(batches), n)
     nan = dict(slope=math.nan, slope_se=math.nan, t=math.nan, p_value=math.nan,
-               trend=math.nan, batches=nb)
+               trend=math.nan, trend_ci=math.nan, batches=nb)
     if nb < 3 or not np.ptp(x) > 0.0:
         return nan
     edges = np.linspace(0, n, nb + 1).astype(int)
@@ -149,8 +156,11 @@ def trend_test(x, y, batches=10):
     p = float(fit.pvalue) if se > 0.0 else (0.0 if fit.slope != 0.0 else 1.0)
     mean = float(y.mean())
     trend = fit.slope * float(np.ptp(x)) / mean if mean != 0.0 else math.inf
+    # 95 % half-width of the relative trend (t with batches - 2 degrees of freedom)
+    ci = float(stats.t.ppf(0.975, nb - 2)) * se * float(np.ptp(x)) / abs(mean) \
+        if mean != 0.0 else math.inf
     return dict(slope=float(fit.slope), slope_se=se, t=float(t), p_value=p,
-                trend=float(trend), batches=nb)
+                trend=float(trend), trend_ci=float(ci), batches=nb)
 
 
 def steady_test(depth, y, d_root, d50, rule=None):
@@ -160,7 +170,7 @@ def steady_test(depth, y, d_root, d50, rule=None):
     Returns a dict: start (index of the first steady record, MSER-5), start_depth, mean,
     sem (blocking), n (records in the window), window (travel across it, m),
     window_D_root, window_D50, trend (relative change of the fitted line across the window),
-    slope, slope_se, t, p_value, batches, steady (bool), reason ('' when steady; else 'short
+    trend_ci (its 95 % half-width: the test's resolution), slope, slope_se, t, p_value, batches, steady (bool), reason ('' when steady; else 'short
     window' and/or 'trend')."""
     rule = SteadyRule() if rule is None else rule
     x = np.asarray(depth, dtype=float)

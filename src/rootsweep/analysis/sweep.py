@@ -52,6 +52,8 @@ QUANTITIES = {
     "inertial_number": ("1", "inertial number of the penetration", "inertial_number", None),
     "steady_trend": ("1", "relative change of the fitted line across the window", None,
                      "steady_trend"),
+    "steady_trend_ci": ("1", "95 % half-width of the trend (the test's resolution)", None,
+                        "steady_trend_ci"),
     "steady_p_value": ("1", "p value of the window's slope (batch means)", None,
                        "steady_p_value"),
     "window_D_root": ("1", "length of the steady window / D_root", None, "window_D_root"),
