@@ -416,6 +416,34 @@ def test_shaft_force_gradient_of_a_push_run(tmp_path):
     assert math.isnan(g["shaft_force_gradient"])
 
 
+def test_push_run_with_a_flat_tip_and_a_linear_shaft(tmp_path):
+    """A push run whose tip holds a plateau while its shaft force grows as k x depth (the
+    embedded shaft): the total fails the steady test (trend), the tip alone passes it with
+    its plateau's mean; the report row says both. A growth run has no tip verdict (NaN)."""
+    p = write_run(tmp_path / "p.h5", "push", 6.8, 500.0)
+    with xr.open_dataset(p, engine="h5netcdf") as ds:
+        ds = ds.load()
+    d_root = 6.8e-3
+    area = math.pi * d_root ** 2 / 4
+    depth = ds["depth"].values
+    k = 0.6 * 500.0 / depth[-1]  # the shaft adds 60 % of the tip's force over the travel
+    shaft = k * depth
+    ds["shaft_force"] = ("time", shaft, ds["shaft_force"].attrs)
+    total = ds["tip_force"].values + shaft
+    ds["pressure"] = ("time", total / area, ds["pressure"].attrs)
+    ds["total_pressure"] = ("time", total / area, ds["total_pressure"].attrs)
+    ds["tip_pressure"] = ("time", ds["tip_force"].values / area, ds["tip_pressure"].attrs)
+    r = summary.read_run_attrs(store.write(ds, tmp_path / "q.h5"))
+    assert not r["steady"] and "trend" in r["steady_reason"]
+    assert r["tip_steady"] == 1.0
+    tip_plateau = ds["tip_force"].values[len(depth) // 4:].mean() / area
+    assert r["tip_mean_pressure"] == pytest.approx(tip_plateau, rel=1e-6)
+    assert abs(r["tip_trend"]) < r["tip_trend_ci"] + 1e-12
+    assert r["shaft_force_gradient"] == pytest.approx(k, rel=1e-9)
+    g = summary.read_run_attrs(write_run(tmp_path / "g.h5", "growth", 6.8, 500.0))
+    assert math.isnan(g["tip_steady"]) and math.isnan(g["tip_mean_pressure"])
+
+
 def test_point_table_gives_each_runs_verdict(tmp_path):
     """results/points/r<ratio>.md: one row per run, a steady run with its mean, a ramp
     marked not steady with its trend and window mean."""

@@ -255,6 +255,17 @@ def sweep_rows(ds):
     return rows
 
 
+def _tip_verdict(sub):
+    """'; tip alone steady (+a ± b %, p MPa)' for a push run (its total climbs with the
+    shaft); '' for growth runs and sweep files without the tip's verdict."""
+    if "tip_steady" not in sub or not math.isfinite(float(sub["tip_steady"])):
+        return ""
+    word = "steady" if float(sub["tip_steady"]) > 0.5 else "not steady"
+    return (f"; tip alone {word} ({100 * float(sub['tip_trend']):+.1f} ± "
+            f"{100 * float(sub['tip_trend_ci']):.1f} %, "
+            f"{float(sub['tip_mean_pressure']) / 1e6:.4g} MPa)")
+
+
 def run_rows(ds):
     """Rows (run file, D_root/D50, mode, seed, verdict, trend, window, travel, largest
     overlap, window mean) of the per-run table: every run's steady-state verdict."""
@@ -268,8 +279,9 @@ def run_rows(ds):
         rows.append((f"`{Path(str(sub['run_file'].values)).name}`",
                      f"{float(sub['run_ratio']):g}", str(sub["run_mode"].values),
                      str(int(sub["run_seed"])),
-                     "steady" if bool(sub["steady"]) else f"**not steady** "
-                                                          f"({sub['steady_reason'].values})",
+                     ("steady" if bool(sub["steady"]) else f"**not steady** "
+                                                           f"({sub['steady_reason'].values})")
+                     + _tip_verdict(sub),
                      f"{100 * float(sub['steady_trend']):+.1f}" + (
                          f" ± {100 * float(sub['steady_trend_ci']):.1f}"
                          if "steady_trend_ci" in sub else "") + " %",

@@ -13,7 +13,9 @@ the speed-against-error tables use:
     max_overlap (largest over the run), travel (final depth), and for push runs
     shaft_force_gradient / _se: the slope of the shaft force against depth [N/m] (least
     squares through batch means, ``trend_test``): the shaft term of a pushed intruder grows
-    with its embedded length, so its pressure has no plateau where that term dominates.
+    with its embedded length, so its pressure has no plateau where that term dominates;
+    hence for push runs also tip_steady (1 / 0: the same test on the tip pressure alone),
+    tip_trend, tip_trend_ci and tip_mean_pressure (its window mean); NaN for growth.
 
 Changing the rule changes these and nothing upstream: the workflow's ``analyse`` rule is
 the only job that reads it.
@@ -44,6 +46,7 @@ def run_result(path, rule=None):
         depth = ds["depth"].values.astype(float)
         shaft = ds["shaft_force"].values.astype(float) if "shaft_force" in ds else None
         pressure = ds["pressure"].values.astype(float)
+        tip_p = ds["tip_pressure"].values.astype(float) if "tip_pressure" in ds else None
         overlap = ds["max_overlap"].values.astype(float) if "max_overlap" in ds else None
         f_tip = ds["tip_contact_force"].values.astype(float) \
             if "tip_contact_force" in ds else np.zeros(0)
@@ -73,6 +76,13 @@ def run_result(path, rule=None):
     whole = 1.0 / sector_fraction(attrs.get("sector", "full"))
     attrs.update(shaft_force_gradient=g["slope"] * whole,
                  shaft_force_gradient_se=g["slope_se"] * whole)
+    # a push run's total climbs with its shaft: is its tip steady on its own?
+    t = steady_test(depth, tip_p, d_root, d50, rule) if attrs["mode"] == "push" \
+        and tip_p is not None else None
+    attrs.update(tip_steady=float(t["steady"]) if t else math.nan,
+                 tip_trend=t["trend"] if t else math.nan,
+                 tip_trend_ci=t["trend_ci"] if t else math.nan,
+                 tip_mean_pressure=t["mean"] if t else math.nan)
     return attrs
 
 

@@ -65,6 +65,14 @@ QUANTITIES = {
     "shaft_force_gradient_se": ("N m-1", "standard error of the shaft force gradient", None,
                                 "shaft_force_gradient_se"),
     "max_overlap": ("1", "largest grain overlap / R over the run", None, "max_overlap"),
+    "tip_steady": ("1", "push: 1 where the tip pressure alone passes the steady test, else 0 "
+                   "(NaN for growth)", None, "tip_steady"),
+    "tip_trend": ("1", "push: trend of the tip pressure alone across its window", None,
+                  "tip_trend"),
+    "tip_trend_ci": ("1", "push: 95 % half-width of the tip pressure's trend", None,
+                     "tip_trend_ci"),
+    "tip_mean_pressure": ("Pa", "push: window mean of the tip pressure alone", None,
+                          "tip_mean_pressure"),
 }
 
 #: sweep variable on (ratio, mode) -> (run-file key, SI units, long name)
