@@ -446,8 +446,8 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "seen). A "
                   "largest overlap above 0.3 R is flagged: the soft contacts (Ec = 5e8 Pa) are "
                   "then far from the rigid-grain limit.", "",
-                  _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)", "window",
-                          "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
+                  _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)",
+                          "window", "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")
     missing = []

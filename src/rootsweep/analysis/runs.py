@@ -7,7 +7,8 @@ test (``steady_state.steady_test`` with a ``SteadyRule``) to the pressure series
 returns the file's attributes together with the results, under the names the sweep and
 the speed-against-error tables use:
 
-    steady (bool), steady_reason, steady_trend, steady_trend_ci, steady_p_value, window_D_root, window_D50,
+    steady (bool), steady_reason, steady_trend, steady_trend_ci, steady_p_value,
+    window_D_root, window_D50,
     steady_start_depth, steady_mean_pressure, steady_sem_pressure, steady_mean_force,
     steady_sem_force, mean_tip_contact_force (grain-tip normal force over the window),
     max_overlap (largest over the run), travel (final depth), and for push runs
@@ -61,7 +62,8 @@ def run_result(path, rule=None):
     in_window = f_rec >= r["start"]
     attrs.update(
         steady=bool(r["steady"]), steady_reason=r["reason"], steady_trend=r["trend"],
-        steady_trend_ci=r["trend_ci"], steady_p_value=r["p_value"], window_D_root=r["window_D_root"],
+        steady_trend_ci=r["trend_ci"], steady_p_value=r["p_value"],
+        window_D_root=r["window_D_root"],
         window_D50=r["window_D50"], steady_start_depth=r["start_depth"],
         steady_mean_pressure=r["mean"], steady_sem_pressure=r["sem"],
         steady_mean_force=r["mean"] * area, steady_sem_force=r["sem"] * area,

@@ -170,7 +170,8 @@ def steady_test(depth, y, d_root, d50, rule=None):
     Returns a dict: start (index of the first steady record, MSER-5), start_depth, mean,
     sem (blocking), n (records in the window), window (travel across it, m),
     window_D_root, window_D50, trend (relative change of the fitted line across the window),
-    trend_ci (its 95 % half-width: the test's resolution), slope, slope_se, t, p_value, batches, steady (bool), reason ('' when steady; else 'short
+    trend_ci (its 95 % half-width: the test's resolution), slope, slope_se, t, p_value,
+    batches, steady (bool), reason ('' when steady; else 'short
     window' and/or 'trend')."""
     rule = SteadyRule() if rule is None else rule
     x = np.asarray(depth, dtype=float)
