@@ -114,6 +114,9 @@ analysis:
   # grains (`snakemake -j2 results/packings/plain_c12.h5 --configfile config/converged.yaml`,
   # committed with its log)
   stored_packing: docs/reproduction/converged/packing/plain_c12.h5
+  # stored_report's twin pairs: rigid-wall runs (penetration.walls: fixed) on the packings of
+  # stored runs, each compared with its side-wall twin record by record (analysis/bracket.py)
+  stored_bracket: docs/reproduction/converged/bracket
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

@@ -325,8 +325,11 @@ def test_chamber_files_to_fig5_end_to_end(tmp_path):
         assert [c.attrs["unit"] for c in both] == ["root", "d50"]
     png, _ = plots.fig5_sensitivity(tmp_path / "sweep3.h5", tmp_path / "f5c.png")
     fig = LAST["figure"]
-    assert len(fig.axes) == 3 and layout_problems(fig) == []
-    assert "D_{50}" in fig.axes[2].get_xlabel() and fig.axes[2].get_title(loc="left").startswith("(c)")
+    # no velocity runs beside the studies: that panel is left out, not drawn empty
+    assert len(fig.axes) == 2 and layout_problems(fig) == []
+    assert "D_{50}" in fig.axes[1].get_xlabel()
+    assert fig.axes[1].get_title(loc="left").startswith("(b)")
+    assert not any(t.get_text() == "no sensitivity runs" for ax in fig.axes for t in ax.texts)
 
 
 def test_refinement_test_compaction_sets_the_baseline_and_the_refined_packings():

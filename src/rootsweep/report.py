@@ -19,6 +19,7 @@ import numpy as np
 
 from . import store
 from .analysis import paper
+from .analysis.bracket import bracket_markdown
 from .plots import FIGURE_NAMES
 
 FIGURE_CAPTIONS = {
@@ -448,6 +449,17 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "then far from the rigid-grain limit.", "",
                   _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)",
                           "window", "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
+    btable = bracket_markdown(ds)
+    if btable:
+        parts += ["", "## Both boundary types on the same packings", "",
+                  "Each stored run beside its twin: the same packing and scene with the other "
+                  "lateral boundary (rigid walls over-predict the free-field pressure, side "
+                  "walls held at the sample pressure under-predict it). The twins meet the "
+                  "same grains, so they are compared record by record over the depths both "
+                  "are steady (the blocking SEM of the difference series, "
+                  "`analysis/bracket.py`); converged where both are steady and the difference "
+                  f"with its 95 % interval lies within {float(a.get('bracket_tol', 0.1)):.0%}.",
+                  "", btable.rstrip("\n")]
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")
     missing = []

@@ -124,6 +124,8 @@ rule stored_report:
         triaxial=config["analysis"].get("stored_triaxial", []),
         # Fig. 7's packing: a stored plain packing of the same grains (committed, small)
         packing=config["analysis"].get("stored_packing", []),
+        # the other boundary type on the same packings (analysis/bracket.py), committed
+        bracket=stored_bracket(),
     output:
         sweep="results/stored/sweep.h5",
         figures=directory("results/stored/figures"),

@@ -36,6 +36,7 @@ sensitivity_velocity_runs = PLAN.sensitivity_velocity_runs
 periodic_triaxial_path = PLAN.periodic_triaxial_path
 triaxial_size_runs = PLAN.triaxial_size_runs
 sve_settings = PLAN.sve_settings
+stored_bracket = PLAN.stored_bracket
 
 
 def all_benchmarks(wildcards):

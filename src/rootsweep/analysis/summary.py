@@ -27,6 +27,7 @@ import xarray as xr
 from .. import store
 from . import contact_forces as cf
 from . import paper, pile_theory, regression
+from .bracket import bracket_dataset
 from .steady_state import SteadyRule
 from .runs import window_mean
 from .sweep import collect, collect_sensitivity, ensemble, read_run_attrs, unique_paths
@@ -206,7 +207,7 @@ def replace_chamber_study(sweep_path, chamber_paths, out):
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
-            steady=None, triaxial_walls_path=None, chamber_study=()):
+            steady=None, triaxial_walls_path=None, chamber_study=(), bracket=()):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
@@ -220,6 +221,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     chamber_study: analysis files of the chamber study (analysis/chamber.py; e.g. the
     committed docs/reproduction/chamber/ ones), copied in as chamber_* on dim chamber_run
     (Fig. 5a draws the first, later ones under chamber<k>_; attrs <prefix>converged_width_<mode>).
+    bracket: run files of the other boundary type on the same packings as run files in
+    run_paths (analysis/bracket.py), compared pair by pair as bracket_* on dim bracket.
     Returns the Dataset (its names: docs/architecture.md, "The result store").
     """
     t0 = time.perf_counter()
@@ -356,6 +359,10 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
 
     for k, path in enumerate(chamber_study):
         ds = attach_chamber_study(ds, attrs, path, k)
+    if bracket:
+        bds = bracket_dataset(list(bracket), list(run_paths), rule)
+        attrs.update(bds.attrs)
+        ds = xr.merge([ds, bds], combine_attrs="override")
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),
@@ -365,7 +372,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                               triaxial_walls=str(triaxial_walls_path),
                               sensitivity_chamber=[str(x) for x in sensitivity_chamber],
                               sensitivity_velocity=[str(x) for x in sensitivity_velocity],
-                              chamber_study=[str(x) for x in chamber_study]))
+                              chamber_study=[str(x) for x in chamber_study],
+                              bracket=[str(x) for x in bracket]))
     run_files = ds.attrs.get("run_files", "{}")
     rates = {}  # every run file -> [particle-steps/s, wall seconds, particles] (report)
     for path in unique_paths(list(run_paths) + list(sensitivity_chamber)

@@ -206,6 +206,14 @@ class SweepPlan:
                 return copy_
         return path
 
+    def stored_bracket(self):
+        """The committed twins of stored runs with the other boundary type
+        (analysis.stored_bracket: a folder of run files, analysis/bracket.py); [] without."""
+        folder = (self.config.get("analysis") or {}).get("stored_bracket")
+        if not folder or not os.path.isdir(folder):
+            return []
+        return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
+
     def is_stored(self, path):
         return bool(self.stored_runs) and \
             os.path.dirname(os.path.normpath(path)) == os.path.normpath(self.stored_runs)

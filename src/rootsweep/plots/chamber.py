@@ -120,6 +120,41 @@ def draw_series(ax, ds, mode, unit_label=True):
     ax.set_ylabel("tip pressure [MPa]")
 
 
+def draw_bracket(ax, sweep, ratio, mode="growth"):
+    """The stored profile's twin pairs at one ratio (analysis/bracket.py; sweep bracket_*):
+    per boundary type the mean over the packings at the profile's chamber width (D_root),
+    bars the packings' spread (2 SEM over packings, or 2 SEM of the one run); the width
+    marked converged where every pair there is. Returns the number of pairs drawn."""
+    if "bracket_mode" not in sweep:
+        return 0
+    sel = [i for i in range(sweep.sizes["bracket"])
+           if str(sweep["bracket_mode"].values[i]) == mode
+           and float(sweep["bracket_ratio"].values[i]) == float(ratio)]
+    if not sel:
+        return 0
+    width = float(np.median(sweep["bracket_chamber_D_root"].values[sel]))
+    for who, shift in (("run", 0.96), ("twin", 1.04)):
+        key = "bracket_walls" if who == "run" else "bracket_twin_walls"
+        for b in sorted({str(sweep[key].values[i]) for i in sel}):
+            rows = [i for i in sel if str(sweep[key].values[i]) == b
+                    and bool(sweep[f"bracket_{who}_steady"].values[i])]
+            if not rows or b not in WALL_STYLE:
+                continue
+            p = sweep[f"bracket_{who}_pressure"].values[rows] / 1e6
+            e = (2 * p.std(ddof=1) / math.sqrt(len(p)) if len(p) > 1
+                 else 2 * float(sweep[f"bracket_{who}_sem"].values[rows[0]]) / 1e6)
+            ax.errorbar([width * shift], [p.mean()], yerr=[e], fmt=WALL_STYLE[b]["marker"],
+                        color="0.15", ms=7, capsize=3,
+                        label=f"{WALL_STYLE[b]['label']}, steady: the profile's slab "
+                              f"(5 $D_{{root}}$ travel), {len(p)} packing"
+                              f"{'s' if len(p) > 1 else ''}")
+    if all(bool(sweep["bracket_converged"].values[i]) for i in sel):
+        ax.axvline(width, color="0.3", lw=0.8, ls=":")
+        ax.text(width, 0.97, f"converged: {width:g} $D_{{root}}$ ",
+                transform=ax.get_xaxis_transform(), va="top", ha="right", fontsize=8)
+    return len(sel)
+
+
 def fig_chamber(ds, out):
     """(a) growth and (b) push pressure against the chamber width, both boundary types:
     filled where steady (steady mean, 2 SEM bars), hollow where not (the mean over the

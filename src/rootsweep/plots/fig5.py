@@ -16,10 +16,12 @@ def _chamber_panel(ax, ds, cds, tag="a", own=True):
     """A chamber study's panel (plots/chamber.draw_series, growth): (a) the first study with
     the profile's own sensitivity runs beside it as pressure (own), the paper's choice marked
     (20 D_root, or 136 D50 for a study in D50)."""
-    from .chamber import draw_series
+    from .chamber import draw_bracket, draw_series
     draw_series(ax, cds, "growth")
-    name = "sens_chamber_mean_force"
     in_d50 = cds.attrs.get("unit", "root") == "d50"
+    if own and not in_d50:
+        draw_bracket(ax, ds, float(cds.attrs.get("ratio", np.nan)))
+    name = "sens_chamber_mean_force"
     if own and not in_d50 and name in ds and np.isfinite(ds[name].values).any():
         ratio = float(ds.attrs.get("sens_chamber_ratio", cds.attrs.get("ratio", np.nan)))
         d_root = ratio * float(cds["D50"].values[0])
@@ -34,18 +36,30 @@ def _chamber_panel(ax, ds, cds, tag="a", own=True):
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.18), frameon=False)
 
 
+def _has(ds, prefix, dim):
+    name = prefix + "mean_force"
+    return name in ds and ds.sizes.get(dim, 0) > 0 and bool(np.isfinite(ds[name].values).any())
+
+
 def fig5_sensitivity(sweep_path, out):
     """Mean force +/- SEM vs D_chamber/D_root and vs velocity, from the sweep file; with
     the chamber study in it (analyse's chamber_study), panel (a) is the study's pressure
-    against the width, both boundary types, out to the paper's 20 D_root."""
+    against the width, both boundary types, out to the paper's 20 D_root, with the stored
+    profile's twin pairs beside it (analyse's bracket). Without velocity runs beside a
+    chamber study (the stored report) the velocity panel is left out, not drawn empty."""
     from .chamber import studies_from_sweep
     ds = read(sweep_path)
     studies = studies_from_sweep(ds)
     cds = studies[0] if studies else None
-    fig, axes = new_figure(2 + max(len(studies) - 1, 0), height=3.6 if cds is None else 4.4)
-    for ax, cdk, tag in zip(axes[2:], studies[1:], "cdefgh"):
+    panels = list(PANELS)
+    if cds is not None and not _has(ds, PANELS[1][0], PANELS[1][1]):
+        panels = panels[:1]
+    fig, axes = new_figure(len(panels) + max(len(studies) - 1, 0),
+                           height=3.6 if cds is None else 4.4)
+    tags = "abcdefgh"
+    for ax, cdk, tag in zip(axes[len(panels):], studies[1:], tags[len(panels):]):
         _chamber_panel(ax, ds, cdk, tag, own=False)
-    for ax, (prefix, dim, label, chosen, _), tag in zip(axes, PANELS, "ab"):
+    for ax, (prefix, dim, label, chosen, _), tag in zip(axes, panels, tags):
         if tag == "a" and cds is not None:
             _chamber_panel(ax, ds, cds)
             continue
@@ -53,8 +67,7 @@ def fig5_sensitivity(sweep_path, out):
         ax.set_ylabel("mean force [N]")
         ax.set_title(f"({tag})", loc="left")
         name = prefix + "mean_force"
-        if name not in ds or ds.sizes.get(dim, 0) == 0 \
-                or not np.isfinite(ds[name].values).any():
+        if not _has(ds, prefix, dim):
             note(ax, "no sensitivity runs")
             continue
         x = ds[dim].values

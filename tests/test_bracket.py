@@ -1,0 +1,98 @@
+"""Both boundary types on the same packing (analysis/bracket.py): twins found by their
+scene, compared record by record, the chamber study's 10 % verdict."""
+
+import math
+
+import pytest
+import xarray as xr
+
+from rootsweep import store
+from rootsweep.analysis import bracket, summary
+from rootsweep.report import write_report
+from synthetic_results import write_run
+
+
+def _run(path, force, walls, **kw):
+    p = write_run(path, "growth", 6.8, force, **kw)
+    with xr.open_dataset(p, engine="h5netcdf") as ds:
+        ds = ds.load()
+    ds.attrs["walls"] = walls
+    return store.write(ds, p)
+
+
+def test_twins_agree_within_the_tolerance(tmp_path):
+    """Rigid walls 5 % above side walls on one packing: the paired difference is
+    (F_rigid - F_side) / their mean to the pattern's SEM, and converged (|d| + 1.96 sigma
+    < 10 %); at +15 % the same pair is apart."""
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    close = _run(tmp_path / "b5" / "g.h5", 105.0, "fixed")
+    far = _run(tmp_path / "b15" / "g.h5", 115.0, "fixed")
+    (a, b), = bracket.twins([close], [side])
+    assert a["walls"] == "lateral_servo" and b["walls"] == "fixed"
+    row, = bracket.bracket_rows([(a, b)])
+    assert row["steady"] and row["converged"]
+    assert row["paired_rel_diff"] == pytest.approx(5.0 / 102.5, rel=1e-3)
+    assert 0.0 < row["paired_rel_diff_sigma"] < 0.005
+    row, = bracket.bracket_rows(bracket.twins([far], [side]))
+    assert row["steady"] and not row["converged"]
+    assert row["paired_rel_diff"] == pytest.approx(15.0 / 107.5, rel=1e-3)
+    # the same 15 % passes a 20 % tolerance: the verdict is the tolerance's, not fixed
+    row, = bracket.bracket_rows(bracket.twins([far], [side]), tol=0.20)
+    assert row["converged"]
+
+
+def test_a_twin_that_climbs_is_not_converged(tmp_path):
+    """A rigid-wall twin whose pressure ramps +60 % is not steady: no paired difference,
+    no verdict, whatever its mean."""
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    ramp = _run(tmp_path / "b" / "g.h5", 101.0, "fixed", ramp=0.6)
+    row, = bracket.bracket_rows(bracket.twins([ramp], [side]))
+    assert row["run_steady"] and not row["twin_steady"]
+    assert not row["steady"] and not row["converged"]
+    assert row["paired_rel_diff"] != row["paired_rel_diff"]  # NaN
+
+
+def test_a_bracket_file_needs_a_twin(tmp_path):
+    """Another packing (seed) or the same walls is no twin: the error names the file."""
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    other = _run(tmp_path / "b" / "seed.h5", 100.0, "fixed", run_seed=3)
+    same = _run(tmp_path / "c" / "walls.h5", 100.0, "lateral_servo")
+    for p in (other, same):
+        with pytest.raises(ValueError, match=p.name):
+            bracket.twins([p], [side])
+
+
+def test_the_report_shows_the_pair(tmp_path):
+    """analyse(bracket=) puts the pair in the sweep file; the report prints its section."""
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    rigid = _run(tmp_path / "b" / "g.h5", 105.0, "fixed")
+    out = tmp_path / "sweep.h5"
+    ds = summary.analyse([side], out_path=out, reduction_ratios=(), force_ratios=(),
+                         bracket=[rigid])
+    assert ds.sizes["bracket"] == 1 and bool(ds["bracket_converged"].values[0])
+    md = write_report(out, tmp_path / "figures", tmp_path / "report.md").read_text()
+    assert "## Both boundary types on the same packings" in md
+    p_rigid = float(ds["bracket_twin_pressure"].values[0]) / 1e6
+    assert p_rigid == pytest.approx(105.0 / (math.pi * 6.8e-3 ** 2 / 4) / 1e6, rel=1e-9)
+    assert f"rigid walls: {p_rigid:.4g} +/-" in md
+    assert "side walls at the pressure: " in md
+    assert "**converged**" in md
+
+
+def test_fig5_draws_the_pair_at_the_profiles_chamber(tmp_path):
+    """draw_bracket: one marker per boundary type at D_chamber / D_root (20), the width
+    marked converged when the pair is; a pair apart by 15 % is drawn but not marked."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from rootsweep.plots.chamber import draw_bracket
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    for force, marked in ((105.0, True), (115.0, False)):
+        rigid = _run(tmp_path / f"b{force:g}" / "g.h5", force, "fixed")
+        ds = summary.analyse([side], reduction_ratios=(), force_ratios=(), bracket=[rigid])
+        fig, ax = plt.subplots()
+        assert draw_bracket(ax, ds, 6.8) == 1 and draw_bracket(ax, ds, 2.6) == 0
+        xs = sorted(float(c.get_children()[0].get_xdata()[0]) for c in ax.containers)
+        assert xs == pytest.approx([20 * 0.96, 20 * 1.04])
+        assert any("converged: 20" in t.get_text() for t in ax.texts) == marked
+        plt.close(fig)
