@@ -12,11 +12,14 @@ from rootsweep.report import write_report
 from synthetic_results import write_run
 
 
-def _run(path, force, walls, **kw):
+def _run(path, force, walls, lateral=1e5, **kw):
     p = write_run(path, "growth", 6.8, force, **kw)
     with xr.open_dataset(p, engine="h5netcdf") as ds:
         ds = ds.load()
     ds.attrs["walls"] = walls
+    ws = ds["wall_stress"].values.copy()
+    ws[:, :4] = lateral  # x_min, x_max, y_min, y_max (write_run's wall order)
+    ds["wall_stress"] = (ds["wall_stress"].dims, ws, ds["wall_stress"].attrs)
     return store.write(ds, p)
 
 
@@ -96,3 +99,35 @@ def test_fig5_draws_the_pair_at_the_profiles_chamber(tmp_path):
         assert xs == pytest.approx([20 * 0.96, 20 * 1.04])
         assert any("converged: 20" in t.get_text() for t in ax.texts) == marked
         plt.close(fig)
+    # a climbing twin: drawn hollow at its mean over the steady run's window, no mark
+    ramp = _run(tmp_path / "ramp" / "g.h5", 100.0, "fixed", ramp=0.6)
+    ds = summary.analyse([side], reduction_ratios=(), force_ratios=(), bracket=[ramp])
+    fig, ax = plt.subplots()
+    assert draw_bracket(ax, ds, 6.8) == 1
+    hollow = [ln for ln in ax.lines if ln.get_markerfacecolor() == "white"]
+    assert len(hollow) == 1 and hollow[0].get_xdata()[0] == pytest.approx(20 * 1.04)
+    assert hollow[0].get_ydata()[0] == pytest.approx(
+        float(ds["bracket_window_twin_pressure"].values[0]) / 1e6)
+    assert not any("converged" in t.get_text() for t in ax.texts)
+    plt.close(fig)
+
+
+def test_confinement_gives_the_stress_exponent(tmp_path):
+    """A rigid twin whose lateral walls carry twice the side walls' 100 kPa and whose
+    pressure is sqrt(2) times higher: n = ln(sqrt 2) / ln 2 = 0.5 over the window; the end
+    stresses are the walls' own; the report prints both."""
+    side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
+    rigid = _run(tmp_path / "b" / "g.h5", 100.0 * math.sqrt(2.0), "fixed", lateral=2e5)
+    row, = bracket.bracket_rows(bracket.twins([rigid], [side]))
+    assert row["stress_exponent"] == pytest.approx(0.5, rel=1e-3)
+    assert row["run_lateral_stress_end"] == pytest.approx(1e5)
+    assert row["twin_lateral_stress_end"] == pytest.approx(2e5)
+    assert row["window_twin_pressure"] / row["window_run_pressure"] == \
+        pytest.approx(math.sqrt(2.0), rel=1e-3)
+    # equal lateral stresses: no exponent (NaN), not a division by ~0
+    same = _run(tmp_path / "c" / "g.h5", 120.0, "fixed")
+    row, = bracket.bracket_rows(bracket.twins([same], [side]))
+    assert math.isnan(row["stress_exponent"])
+    ds = bracket.bracket_dataset([rigid], [side])
+    md = bracket.bracket_markdown(ds)
+    assert "| 100 / 200 | 0.50 | 100 / 200 |" in md

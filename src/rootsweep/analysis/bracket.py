@@ -15,6 +15,7 @@ import math
 import numpy as np
 import xarray as xr
 
+from .. import store
 from .chamber import Z95, paired_rel_diff
 from .runs import run_result
 from .steady_state import SteadyRule
@@ -44,6 +45,46 @@ def twins(bracket_paths, run_paths, rule=None):
     return out
 
 
+LATERAL = ("x_min", "x_max", "y_min", "y_max")
+
+
+def _series(path):
+    """(depth, pressure, mean stress on the four lateral walls) of a run file."""
+    with xr.open_dataset(path, engine=store.ENGINE) as ds:
+        lat = [i for i, w in enumerate(ds["wall"].values.tolist()) if str(w) in LATERAL]
+        return (ds["depth"].values.astype(float), ds["pressure"].values.astype(float),
+                ds["wall_stress"].values[:, lat].astype(float).mean(axis=1))
+
+
+def confinement(a, b):
+    """What the boundary does to the confinement: over the depths of a's steady window (from
+    its start to the shorter travel), the mean pressure and lateral wall stress of both runs,
+    and the apparent stress exponent n = ln(p_b / p_a) / ln(sigma_b / sigma_a) (q ~ sigma_h^n;
+    NaN where the two stresses differ by under 2 %); each run's lateral stress over its last
+    tenth of travel."""
+    da, pa, sa = _series(a["path"])
+    db, pb, sb = _series(b["path"])
+    lo = float(a.get("steady_start_depth", math.nan))
+    hi = min(da[-1], db[-1])
+    out = dict(run_lateral_stress_end=float(sa[da >= 0.9 * da[-1]].mean()),
+               twin_lateral_stress_end=float(sb[db >= 0.9 * db[-1]].mean()),
+               window_run_pressure=math.nan, window_twin_pressure=math.nan,
+               window_run_lateral_stress=math.nan, window_twin_lateral_stress=math.nan,
+               stress_exponent=math.nan)
+    sel_a, sel_b = (da >= lo) & (da <= hi), (db >= lo) & (db <= hi)
+    if not (np.isfinite(lo) and sel_a.sum() >= 8 and sel_b.sum() >= 8):
+        return out
+    out.update(window_run_pressure=float(pa[sel_a].mean()),
+               window_twin_pressure=float(pb[sel_b].mean()),
+               window_run_lateral_stress=float(sa[sel_a].mean()),
+               window_twin_lateral_stress=float(sb[sel_b].mean()))
+    ls = math.log(out["window_twin_lateral_stress"] / out["window_run_lateral_stress"])
+    if abs(ls) > 0.02:
+        out["stress_exponent"] = math.log(out["window_twin_pressure"]
+                                          / out["window_run_pressure"]) / ls
+    return out
+
+
 def bracket_rows(pairs, tol=0.10):
     """One row per twin pair: both runs' steady verdicts and means, the paired relative
     difference (twin - run) / mean with its 1-sigma, and the verdict."""
@@ -68,7 +109,7 @@ def bracket_rows(pairs, tol=0.10):
             twin_wall_seconds=float(b.get("wall_seconds", math.nan)),
             twin_file=str(b["path"]).rsplit("/", 1)[-1],
             chamber_D_root=float(a["D_chamber"]) / float(a["D_root"]),
-            chamber_D50=float(a["D_chamber"]) / float(a["D50"])))
+            chamber_D50=float(a["D_chamber"]) / float(a["D50"]), **confinement(a, b)))
     return rows
 
 
@@ -78,7 +119,10 @@ def bracket_dataset(bracket_paths, run_paths, rule=None, tol=0.10):
     ds = xr.Dataset(attrs={"bracket_tol": float(tol)})
     if not rows:
         return ds
-    units = {k: "Pa" for k in ("run_pressure", "run_sem", "twin_pressure", "twin_sem")}
+    units = {k: "Pa" for k in ("run_pressure", "run_sem", "twin_pressure", "twin_sem",
+                               "run_lateral_stress_end", "twin_lateral_stress_end",
+                               "window_run_pressure", "window_twin_pressure",
+                               "window_run_lateral_stress", "window_twin_lateral_stress")}
     units.update(twin_travel_D_root="D_root", twin_wall_seconds="s", chamber_D_root="D_root",
                  chamber_D50="D50")
     for k in rows[0]:
@@ -117,4 +161,21 @@ def bracket_markdown(ds):
         lines.append(f"| {v['mode']} | {float(v['ratio']):g} | {int(v['seed'])} | "
                      f"{cell(v, 'run')} | {cell(v, 'twin')} | {diff} | {verdict} | "
                      f"{float(v['run_max_overlap']):.2f} / {float(v['twin_max_overlap']):.2f} |")
+    lines += ["", "What each boundary does to the confinement, over the stored run's steady "
+              "window (from its start to the shorter travel): mean pressure and mean stress on "
+              "the four lateral walls of both runs, the apparent exponent n of q ~ sigma_h^n "
+              "between them, and each run's lateral stress over its last tenth of travel:", "",
+              "| mode | D_root/D50 | packing | pressure run / twin [MPa] | lateral stress run / "
+              "twin [kPa] | n | lateral stress at the end, run / twin [kPa] |",
+              "|---|---|---|---|---|---|---|"]
+    for i in range(ds.sizes["bracket"]):
+        v = {k[len("bracket_"):]: float(ds[k].values[i]) for k in ds
+             if k.startswith("bracket_") and ds[k].dtype.kind in "fiub"}
+        n = f"{v['stress_exponent']:.2f}" if np.isfinite(v["stress_exponent"]) else "-"
+        lines.append(
+            f"| {ds['bracket_mode'].values[i]} | {v['ratio']:g} | {int(v['seed'])} | "
+            f"{v['window_run_pressure'] / 1e6:.4g} / {v['window_twin_pressure'] / 1e6:.4g} | "
+            f"{v['window_run_lateral_stress'] / 1e3:.4g} / "
+            f"{v['window_twin_lateral_stress'] / 1e3:.4g} | {n} | "
+            f"{v['run_lateral_stress_end'] / 1e3:.4g} / {v['twin_lateral_stress_end'] / 1e3:.4g} |")
     return "\n".join(lines) + "\n"

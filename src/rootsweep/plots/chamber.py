@@ -136,18 +136,27 @@ def draw_bracket(ax, sweep, ratio, mode="growth"):
     for who, shift in (("run", 0.96), ("twin", 1.04)):
         key = "bracket_walls" if who == "run" else "bracket_twin_walls"
         for b in sorted({str(sweep[key].values[i]) for i in sel}):
-            rows = [i for i in sel if str(sweep[key].values[i]) == b
-                    and bool(sweep[f"bracket_{who}_steady"].values[i])]
-            if not rows or b not in WALL_STYLE:
+            if b not in WALL_STYLE:
                 continue
-            p = sweep[f"bracket_{who}_pressure"].values[rows] / 1e6
-            e = (2 * p.std(ddof=1) / math.sqrt(len(p)) if len(p) > 1
-                 else 2 * float(sweep[f"bracket_{who}_sem"].values[rows[0]]) / 1e6)
-            ax.errorbar([width * shift], [p.mean()], yerr=[e], fmt=WALL_STYLE[b]["marker"],
-                        color="0.15", ms=7, capsize=3,
-                        label=f"{WALL_STYLE[b]['label']}, steady: the profile's slab "
-                              f"(5 $D_{{root}}$ travel), {len(p)} packing"
-                              f"{'s' if len(p) > 1 else ''}")
+            mine = [i for i in sel if str(sweep[key].values[i]) == b]
+            ok = [i for i in mine if bool(sweep[f"bracket_{who}_steady"].values[i])]
+            slab = f"the profile's slab (5 $D_{{root}}$ travel)"
+            if ok:
+                p = sweep[f"bracket_{who}_pressure"].values[ok] / 1e6
+                e = (2 * p.std(ddof=1) / math.sqrt(len(p)) if len(p) > 1
+                     else 2 * float(sweep[f"bracket_{who}_sem"].values[ok[0]]) / 1e6)
+                ax.errorbar([width * shift], [p.mean()], yerr=[e], fmt=WALL_STYLE[b]["marker"],
+                            color="0.15", ms=7, capsize=3,
+                            label=f"{WALL_STYLE[b]['label']}, steady: {slab}, {len(p)} "
+                                  f"packing{'s' if len(p) > 1 else ''}")
+            rest = [i for i in mine if i not in ok]
+            if rest:
+                # not steady: the mean over the steady twin's window (analysis/bracket.py)
+                p = sweep[f"bracket_window_{who}_pressure"].values[rest] / 1e6
+                ax.plot([width * shift], [np.nanmean(p)], WALL_STYLE[b]["marker"], mfc="white",
+                        mec="0.15", ms=7,
+                        label=f"{WALL_STYLE[b]['label']}, not steady: {slab}, mean over the "
+                              f"twin's window, {len(rest)} packing{'s' if len(rest) > 1 else ''}")
     if all(bool(sweep["bracket_converged"].values[i]) for i in sel):
         ax.axvline(width, color="0.3", lw=0.8, ls=":")
         ax.text(width, 0.97, f"converged: {width:g} $D_{{root}}$ ",
