@@ -140,14 +140,15 @@ def draw_bracket(ax, sweep, ratio, mode="growth"):
                 continue
             mine = [i for i in sel if str(sweep[key].values[i]) == b]
             ok = [i for i in mine if bool(sweep[f"bracket_{who}_steady"].values[i])]
-            slab = f"the profile's slab (5 $D_{{root}}$ travel)"
+            short = WALL_STYLE[b]["label"].split(" (")[0].replace(" at the pressure", "")
+            slab = "the profile's slab"
             if ok:
                 p = sweep[f"bracket_{who}_pressure"].values[ok] / 1e6
                 e = (2 * p.std(ddof=1) / math.sqrt(len(p)) if len(p) > 1
                      else 2 * float(sweep[f"bracket_{who}_sem"].values[ok[0]]) / 1e6)
                 ax.errorbar([width * shift], [p.mean()], yerr=[e], fmt=WALL_STYLE[b]["marker"],
                             color="0.15", ms=7, capsize=3,
-                            label=f"{WALL_STYLE[b]['label']}, steady: {slab}, {len(p)} "
+                            label=f"{short}, steady: {slab}, {len(p)} "
                                   f"packing{'s' if len(p) > 1 else ''}")
             rest = [i for i in mine if i not in ok]
             if rest:
@@ -155,8 +156,8 @@ def draw_bracket(ax, sweep, ratio, mode="growth"):
                 p = sweep[f"bracket_window_{who}_pressure"].values[rest] / 1e6
                 ax.plot([width * shift], [np.nanmean(p)], WALL_STYLE[b]["marker"], mfc="white",
                         mec="0.15", ms=7,
-                        label=f"{WALL_STYLE[b]['label']}, not steady: {slab}, mean over the "
-                              f"twin's window, {len(rest)} packing{'s' if len(rest) > 1 else ''}")
+                        label=f"{short}, not steady: {slab} (twin's window), {len(rest)} "
+                              f"packing{'s' if len(rest) > 1 else ''}")
     if all(bool(sweep["bracket_converged"].values[i]) for i in sel):
         ax.axvline(width, color="0.3", lw=0.8, ls=":")
         ax.text(width, 0.97, f"converged: {width:g} $D_{{root}}$ ",
