@@ -48,14 +48,16 @@ chamber:
   # the quarter chamber (sample.sector = quarter: the 90-degree sector about the axis, its
   # two cut planes rigid frictionless walls, a quarter of the grains), measured beside the
   # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run too):
-  # -26 %, +10 %, -23 % (the flat planes loosen the soil along the axis), far outside the
-  # seed spread, so no sweep point runs in a quarter (from_ratio null; README, "The
-  # converged profile")
+  # -26 %, -19 %, -3 % (4.5 and 6.8 with the 5 D_root travel; the flat planes loosen the
+  # soil along the axis), outside the seed spread below 6.8, so no sweep point runs in a
+  # quarter yet (from_ratio null; README, "The converged profile")
   quarter: {from_ratio: null, test_ratios: [2.6, 4.5, 6.8]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
   # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,
-  # and the bound that reaches a steady pressure (README, "Chamber convergence")
+  # and the bound that reaches a steady pressure: in six rigid walls the growing body
+  # compresses the closed box (lateral stress 100 -> 199 kPa over 5 D_root at 6.8, the
+  # pressure with it; README, "Chamber convergence", docs/reproduction/converged/bracket/)
   walls: lateral_servo
   velocity: 1.0
   record_every: 100
