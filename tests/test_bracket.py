@@ -2,6 +2,7 @@
 scene, compared record by record, the chamber study's 10 % verdict."""
 
 import math
+from pathlib import Path
 
 import pytest
 import xarray as xr
@@ -56,11 +57,13 @@ def test_a_twin_that_climbs_is_not_converged(tmp_path):
 
 
 def test_a_bracket_file_needs_a_twin(tmp_path):
-    """Another packing (seed) or the same walls is no twin: the error names the file."""
+    """Another packing (seed, or the same name with another grain count) or the same walls
+    is no twin: the error names the file."""
     side = _run(tmp_path / "runs" / "g.h5", 100.0, "lateral_servo")
     other = _run(tmp_path / "b" / "seed.h5", 100.0, "fixed", run_seed=3)
     same = _run(tmp_path / "c" / "walls.h5", 100.0, "lateral_servo")
-    for p in (other, same):
+    count = _run(tmp_path / "d" / "count.h5", 100.0, "fixed", particles=6000)
+    for p in (other, same, count):
         with pytest.raises(ValueError, match=p.name):
             bracket.twins([p], [side])
 
@@ -131,3 +134,24 @@ def test_confinement_gives_the_stress_exponent(tmp_path):
     ds = bracket.bracket_dataset([rigid], [side])
     md = bracket.bracket_markdown(ds)
     assert "| 100 / 200 | 0.50 | 100 / 200 |" in md
+
+
+def test_stored_bracket_folder_must_exist(tmp_path):
+    """analysis.stored_bracket names a folder: its .h5 files sorted, none without the key,
+    a missing folder an error naming the key (before any compute)."""
+    import yaml
+    from snakemake.utils import update_config
+    from rootsweep.plan import SweepPlan
+    root = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load(open(root / "config" / "config.yaml"))
+    update_config(cfg, yaml.safe_load(open(root / "config" / "smoke.yaml")))
+    assert SweepPlan(cfg).stored_bracket() == []
+    folder = tmp_path / "bracket"
+    folder.mkdir()
+    for name in ("b.h5", "a.h5", "notes.md"):
+        (folder / name).write_text("")
+    cfg["analysis"]["stored_bracket"] = str(folder)
+    assert [p.rsplit("/", 1)[-1] for p in SweepPlan(cfg).stored_bracket()] == ["a.h5", "b.h5"]
+    cfg["analysis"]["stored_bracket"] = str(tmp_path / "nowhere")
+    with pytest.raises(ValueError, match="analysis.stored_bracket"):
+        SweepPlan(cfg).stored_bracket()

@@ -21,8 +21,10 @@ from .runs import run_result
 from .steady_state import SteadyRule
 
 # what makes two runs the same scene (apart from the walls)
-SCENE_KEYS = ("mode", "ratio", "seed", "packing", "D_chamber", "H_chamber", "velocity",
-              "representation", "safety", "sector")
+# (the packing by its path and its grain count: a packing of another refinement under the
+# same name has another count)
+SCENE_KEYS = ("mode", "ratio", "seed", "packing", "particles", "D_chamber", "H_chamber",
+              "velocity", "representation", "safety", "sector")
 
 
 def _scene(r):

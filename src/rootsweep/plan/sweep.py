@@ -210,8 +210,11 @@ class SweepPlan:
         """The committed twins of stored runs with the other boundary type
         (analysis.stored_bracket: a folder of run files, analysis/bracket.py); [] without."""
         folder = (self.config.get("analysis") or {}).get("stored_bracket")
-        if not folder or not os.path.isdir(folder):
+        if not folder:
             return []
+        if not os.path.isdir(folder):
+            raise ValueError(f"analysis.stored_bracket: {folder!r} is not a folder (a folder of "
+                             "run files with the other boundary type; leave the key out for none)")
         return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
 
     def is_stored(self, path):
