@@ -241,3 +241,49 @@ def test_committed_transient_tails_fail_and_the_plateau_passes():
     r = steady_test(x[:stopped], y[:stopped], d_root, d50, stop)
     assert 3.5 <= travel[stopped - 1] / d_root <= 5.0
     assert abs(r["mean"] / plateau - 1.0) < 0.03
+
+
+# ---- why MSER searches only the first half: the rule keeps its power against ramps on
+# long runs (README, "Steady state you can trust": letting MSER search every start that
+# leaves the 2 D_root window, as packing 2 at 6.8 would need, halves it)
+
+CONVERGED_RUNS = REPO / "docs" / "reproduction" / "converged" / "runs"
+
+
+def test_converged_rule_refuses_a_ten_percent_ramp_over_6_root():
+    """A ramp of 10 % per 2 D_root (the window) over 6 D_root of travel, with the measured
+    plateau's noise (4 % of P, lag-1 correlation 0.97 at 1,000 records): the converged rule
+    refuses at least 90 of 100 realizations (96 measured; MSER searching up to the last
+    start that leaves a 2 D_root window refuses 75: a ramp is then judged over the shortest
+    window only)."""
+    rule, _ = _converged()
+    d_root, d50, plateau = 6.8e-3, 1e-3, 15.7
+    rng = np.random.default_rng(16)
+    x = np.linspace(0.0, 6.0, 1000)
+    refused = 0
+    for _ in range(100):
+        y = plateau * (1.0 + 0.05 * x) + plateau * ar1(len(x), 0.97, 0.04, rng)
+        r = steady_test(x * d_root, y, d_root, d50, rule)
+        refused += not r["steady"]
+    assert refused >= 90
+
+
+@pytest.mark.parametrize("packing", ["", "_sd1"])
+def test_committed_push_total_climbs_with_its_shaft_and_is_refused(packing):
+    """The committed 6.8 pushes (5 D_root of travel): the shaft's share of the pressure
+    grows with every D_root of embedded length (shaft friction over a longer shaft), so the
+    total is a ramp and the converged rule refuses it ('trend'), while the tip alone passes.
+    MSER searching every start that leaves 2 D_root would accept both totals (+4.7 and
+    +4.9 % over their last 2.0-2.1 D_root, under the 5 % tolerance)."""
+    rule, _ = _converged()
+    path = CONVERGED_RUNS / f"push_r6.8_c136{packing}_v1_analytic_sp0.8_m1.h5"
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        d_root, d50 = float(ds.attrs["D_root"]), float(ds.attrs["D50"])
+        x = ds["depth"].values / d_root
+        total, tip = ds["pressure"].values, ds["tip_pressure"].values
+        shaft = ds["shaft_force"].values / (np.pi * d_root ** 2 / 4.0)
+    per_root = [shaft[(x >= k) & (x < k + 1)].mean() for k in range(5)]
+    assert np.all(np.diff(per_root) > 0.0)
+    r = steady_test(x * d_root, total, d_root, d50, rule)
+    assert not r["steady"] and "trend" in r["reason"]
+    assert steady_test(x * d_root, tip, d_root, d50, rule)["steady"]
