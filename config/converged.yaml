@@ -47,7 +47,7 @@ chamber:
   tip_depth: {per_root: 1.5, per_d50: 5.0}
   # the quarter chamber (sample.sector = quarter: the 90-degree sector about the axis, its
   # two cut planes rigid frictionless walls, a quarter of the grains), measured beside the
-  # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run too):
+  # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run per packing seed too):
   # -26 %, -19 %, -3 % (4.5 and 6.8 with the 5 D_root travel; the flat planes loosen the
   # soil along the axis), outside the seed spread below 6.8, so no sweep point runs in a
   # quarter yet (from_ratio null; README, "The converged profile")

@@ -480,3 +480,25 @@ def test_a_quarter_run_reads_as_the_whole_body(tmp_path):
     assert "| growth (quarter) |" in text
     # SEMs 2 % of each mean: hypot(0.02 x 2.1, 2.1 x 0.02 x 2.0) / 2.0 = 3.0 %
     assert "quarter / full - 1 = +5.0% +/- 3.0%" in text
+
+
+def test_quarter_packings_against_full_packings_as_ensembles(tmp_path):
+    """A point with several packings in each chamber (quarters of seeds 0-2 beside three full
+    packings): one note comparing the ensembles' means, the standard error from their
+    spreads, a ramp run left out and counted; not one note per pair."""
+    from rootsweep.analysis.runs import point_markdown
+    full = [write_run(tmp_path / f"f{k}.h5", "growth", 6.8, f, seed=k)
+            for k, f in enumerate((2.0, 2.2, 2.4))]
+    quarter = [write_run(tmp_path / f"q{k}.h5", "growth", 6.8, f, seed=k, sector="quarter")
+               for k, f in enumerate((1.9, 2.1))]
+    quarter.append(write_run(tmp_path / "q2.h5", "growth", 6.8, 2.0, ramp=0.6,
+                             sector="quarter"))
+    text = point_markdown(full + quarter)
+    notes = [line for line in text.splitlines() if line.startswith("Quarter against")]
+    assert len(notes) == 1
+    # quarters 2.0, spread 0.1414, standard error 0.1414 / sqrt(2) = 0.1; full 2.2, spread
+    # 0.2, standard error 0.2 / sqrt(3) = 0.1155: 2.0 / 2.2 - 1 = -9.1 %,
+    # hypot(0.1 / 2.2, 2.0 x 0.1155 / 2.2^2) = 6.6 %
+    assert "2 of 3 quarter and 3 of 3 full runs steady" in notes[0]
+    assert "quarter / full - 1 = -9.1% +/- 6.6%" in notes[0]
+    assert "(spread 7.1%)" in notes[0] and "(spread 9.1%)" in notes[0]

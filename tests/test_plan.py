@@ -216,8 +216,8 @@ def test_every_profile_validates_against_the_workflow_schema(profile):
 def test_quarter_chamber_runs_and_their_packings(tmp_path):
     """chamber.quarter: from from_ratio on every sweep run is a quarter chamber's (lev q, its
     packing intruder_r<ratio>_c<cd50>_q.h5 with sample.sector = quarter), the ratios below
-    stay full; test_ratios add a quarter growth run to their point beside the full runs; a
-    quarter ratio inside the seed ensemble is refused."""
+    stay full; test_ratios add a quarter growth run per packing seed to their point beside
+    the full runs; a quarter's packing of seed k is lev qsd<k> (intruder_..._q_seed<k>.h5)."""
     from rootsweep.plan import sector_for
     from rootsweep.plan.sweep import packing_stem
     q = {"from_ratio": 10.0, "test_ratios": [6.8]}
@@ -231,6 +231,9 @@ def test_quarter_chamber_runs_and_their_packings(tmp_path):
     stem = os.path.basename(run15)[:-3]
     assert packing_stem(stem) == "r15_c300_q"
     assert "_q_" not in p.seed_run_path("growth", 6.8, 0)
+    run15_1 = p.seed_run_path("growth", 15.0, 1)  # a quarter's other packings: lev qsd<k>
+    assert "_r15_c300_qsd1_v" in run15_1
+    assert packing_stem(os.path.basename(run15_1)[:-3]) == "r15_c300_q_seed1"
     point = p.point_runs(6.8)
     assert len(point) == 3 and sum("_q_" in r for r in point) == 1
     assert [r for r in point if "_q_" in r] == p.sector_test_runs(6.8)
@@ -238,7 +241,12 @@ def test_quarter_chamber_runs_and_their_packings(tmp_path):
     pieces = p.point_pieces(6.8)
     assert any(g[0][0] == p.sector_test_runs(6.8)[0] for g in pieces[1:])
     assert any(n.endswith("compact_intruder_r6.8_c136_q.tsv") for g in pieces for _, n in g)
+    # a point with a seed ensemble runs one quarter per packing seed
+    p3 = SweepPlan(_profile(chamber__quarter=q, chamber__per_root=20, chamber__per_d50=136,
+                            sweep__ratios=[0.1, 6.8], sweep__push_ratios=[0.1, 6.8],
+                            sweep__seeds=[0, 1, 2], sweep__seed_ratios=[6.8]))
+    names = [os.path.basename(r) for r in p3.sector_test_runs(6.8)]
+    assert [n.split("_v")[0] for n in names] == \
+        ["growth_r6.8_c136_q", "growth_r6.8_c136_qsd1", "growth_r6.8_c136_qsd2"]
     smp = p.intruder_sample(15.0, 300, sector="quarter")
     assert smp["sector"] == "quarter" and "sector" not in p.intruder_sample(15.0, 300)
-    with pytest.raises(ValueError, match="quarter, which has seed 0 only"):
-        SweepPlan(_profile(chamber__quarter={"from_ratio": 0.1})).seed_run_path("growth", 0.1, 1)

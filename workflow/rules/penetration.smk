@@ -31,11 +31,12 @@ rule penetrate:
 
 rule penetrate_levers:
     """Runs with the scale levers of speed_vs_error: lev = pr (refined packing), az (active
-    zone: speed_vs_error.active_zone), praz (both), sd<k> (the packing of seed k) or q (the
-    quarter chamber's packing: chamber.quarter)."""
+    zone: speed_vs_error.active_zone), praz (both), sd<k> (the packing of seed k), q (the
+    quarter chamber's packing: chamber.quarter) or qsd<k> (the quarter's of seed k)."""
     input:
         packing=lambda w: (f"results/packings/intruder_r{w.ratio}_c{w.cd50}"
                            + (f"_{w.lev.replace('sd', 'seed')}" if w.lev.startswith("sd")
+                              else f"_q_seed{w.lev[3:]}" if w.lev.startswith("qsd")
                               else "_pr" if "pr" in w.lev else "_q" if w.lev == "q"
                               else "") + ".h5"),
     output:
@@ -44,7 +45,7 @@ rule penetrate_levers:
         mode="growth|push",
         rep="analytic|sphere_chain",
         cd50=r"[0-9.]+",
-        lev="pr|az|praz|q|sd[0-9]+",
+        lev="pr|az|praz|q|qsd[0-9]+|sd[0-9]+",
         step="s|sp",
         safety=r"[0-9.]+",
     log:

@@ -72,6 +72,32 @@ rule compact_intruder_quarter:
         "../scripts/compact.py"
 
 
+rule compact_intruder_quarter_seed:
+    """The quarter chamber's packing from another random cloud (sample.seed = {seed}): the
+    quarter's spread between realizations, beside the full chamber's."""
+    input:
+        warm=rules.numba_warm.output,
+    output:
+        "results/packings/intruder_r{ratio}_c{cd50}_q_seed{seed}.h5",
+    wildcard_constraints:
+        cd50=r"[0-9.]+",
+        seed=r"[0-9]+",
+    log:
+        "results/logs/compact_intruder_r{ratio}_c{cd50}_q_seed{seed}.log",
+    benchmark:
+        "results/benchmarks/compact_intruder_r{ratio}_c{cd50}_q_seed{seed}.tsv"
+    params:
+        sample=lambda w: dict(intruder_sample(w.ratio, w.cd50, sector="quarter"),
+                              seed=int(w.seed)),
+    threads: THREADS
+    conda:
+        "../envs/rootsweep.yaml"
+    resources:
+        mem_mb=2000,
+    script:
+        "../scripts/compact.py"
+
+
 rule compact_intruder_seed:
     """The same packing from another random cloud (sample.seed = {seed}): the spread between
     realizations, the noise floor of every lever that changes the packing."""

@@ -37,7 +37,7 @@ properties:
           per_d50: {type: number, exclusiveMinimum: 0, maximum: 1000}
         required: [per_root, per_d50]
       quarter:
-        description: "the quarter chamber (sample.sector = quarter: a 90-degree sector about the axis, its two cut planes rigid frictionless walls; a quarter of the grains): from_ratio, the sweep ratios from which every run is a quarter's (their seed 0 only); test_ratios, ratios whose point also runs a quarter growth run beside the full one (the quarter's error, measured)"
+        description: "the quarter chamber (sample.sector = quarter: a 90-degree sector about the axis, its two cut planes rigid frictionless walls; a quarter of the grains): from_ratio, the sweep ratios from which every run is a quarter's (seed k's packing: intruder_r<ratio>_c<cd50>_q_seed<k>.h5); test_ratios, ratios whose point also runs a quarter growth run per packing seed beside the full ones (the quarter's error, measured)"
         type: [object, "null"]
         additionalProperties: false
         properties:

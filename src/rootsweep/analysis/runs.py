@@ -127,10 +127,48 @@ def point_markdown(paths, rule=None):
         rows.append(f"| {str(p).rsplit('/', 1)[-1]} | {mode} | {seed} | "
                     f"{int(r.get('particles', 0)):,} | {r['travel_' + unit]:.3g} {unit} | {verdict} | "
                     f"{value} | {r['max_overlap']:.2f} | {float(r.get('wall_seconds', math.nan)):.0f} |")
-    notes = [quarter_note(q, f) for q in results for f in results
-             if q.get("sector", "full") == "quarter" and f.get("sector", "full") == "full"
-             and q["mode"] == f["mode"]]
+    notes = []
+    for mode in dict.fromkeys(r["mode"] for r in results):
+        qs = [r for r in results if r["mode"] == mode and r.get("sector", "full") == "quarter"]
+        fs = [r for r in results if r["mode"] == mode and r.get("sector", "full") == "full"]
+        if len(qs) == 1 and len(fs) == 1:
+            notes.append(quarter_note(qs[0], fs[0]))
+        elif qs and fs:
+            notes.append(quarter_ensemble_note(qs, fs))
     return "\n".join(rows) + "\n" + "".join(f"\n{n}\n" for n in notes)
+
+
+def ensemble_mean(results):
+    """(mean, standard error, spread) of the steady means of independent packings: the
+    standard error from their spread (std / sqrt(n)), or the one run's SEM when n = 1."""
+    p = np.array([r["steady_mean_pressure"] for r in results if r["steady"]])
+    if len(p) == 0:
+        return math.nan, math.nan, math.nan
+    if len(p) == 1:
+        s = [r["steady_sem_pressure"] for r in results if r["steady"]][0]
+        return float(p[0]), float(s), math.nan
+    sd = float(np.std(p, ddof=1))
+    return float(p.mean()), sd / math.sqrt(len(p)), sd
+
+
+def quarter_ensemble_note(qs, fs):
+    """The quarter chamber's packings against the full chamber's (independent packings each):
+    quarter / full - 1 of the means over the steady runs, its standard error from both
+    ensembles' spreads (ensemble_mean)."""
+    name = f"{qs[0]['mode']} at D_root/D50 = {float(qs[0]['ratio']):g}"
+    nq, nf = sum(r["steady"] for r in qs), sum(r["steady"] for r in fs)
+    count = f"{nq} of {len(qs)} quarter and {nf} of {len(fs)} full runs steady"
+    if nq == 0 or nf == 0:
+        return f"Quarter against full chamber, {name}: not compared ({count})."
+    (pq, sq, dq), (pf, sf, df) = ensemble_mean(qs), ensemble_mean(fs)
+    d = pq / pf - 1.0
+    se = math.hypot(sq / pf, pq * sf / pf ** 2)
+
+    def spread(sd, p):
+        return f"spread {sd / p:.1%}" if math.isfinite(sd) else "one packing"
+    return (f"Quarter against full chamber, {name} ({count}): {pq / 1e6:.4g} "
+            f"({spread(dq, pq)}) against {pf / 1e6:.4g} MPa ({spread(df, pf)}), "
+            f"quarter / full - 1 = {d:+.1%} +/- {se:.1%} (standard error over the packings).")
 
 
 def quarter_note(q, f):

@@ -58,11 +58,11 @@ def sector_for(config, ratio):
 
 
 def packing_stem(run_stem):
-    """The packing's name part (``r<ratio>_c<cd50>[_pr|_seed<k>]``) of a run file's stem: the
-    run's packing is results/packings/intruder_<it>.h5 (the active zone runs on the plain or
-    refined packing)."""
+    """The packing's name part (``r<ratio>_c<cd50>[_pr|_seed<k>|_q|_q_seed<k>]``) of a run
+    file's stem: the run's packing is results/packings/intruder_<it>.h5 (the active zone runs
+    on the plain or refined packing)."""
     return run_stem.split("_", 1)[1].rsplit("_v", 1)[0].replace("_praz", "_pr") \
-        .replace("_az", "").replace("_sd", "_seed")
+        .replace("_az", "").replace("_qsd", "_q_seed").replace("_sd", "_seed")
 
 
 def chamber_d50(config, ratio, per_root=None):
@@ -178,24 +178,22 @@ class SweepPlan:
 
     def seed_run_path(self, mode, ratio, seed, **kw):
         """The run of one packing seed (seed 0: the profile's own packing); from
-        chamber.quarter.from_ratio on, the quarter chamber's (lev q; seed 0 only)."""
+        chamber.quarter.from_ratio on, the quarter chamber's (lev q, or qsd<k> for seed k)."""
         lev = "" if int(seed) == 0 else f"sd{int(seed)}"
         if sector_for(self.config, ratio) == "quarter":
-            if lev:
-                raise ValueError(f"chamber.quarter.from_ratio = "
-                                 f"{self.config['chamber']['quarter']['from_ratio']}: ratio "
-                                 f"{ratio} runs in a quarter, which has seed 0 only (raise "
-                                 f"from_ratio above sweep.seeds_below)")
-            lev = "q"
+            lev = "q" + lev
         return self.run_path(mode, ratio, mscale=self.density_scale_at(ratio), lev=lev, **kw)
 
     def sector_test_runs(self, ratio=None):
-        """The quarter-chamber growth runs of chamber.quarter.test_ratios (seed 0), each beside
-        its point's full run: the quarter's error where the full chamber is affordable."""
+        """The quarter-chamber growth runs of chamber.quarter.test_ratios, one per packing seed
+        of the point (seeds_at), beside its full runs: the quarter's error where the full
+        chamber is affordable, against the seed spread where the point has an ensemble."""
         q = self.config["chamber"].get("quarter") or {}
-        return [self.run_path("growth", r, mscale=self.density_scale_at(r), lev="q")
+        return [self.run_path("growth", r, mscale=self.density_scale_at(r),
+                              lev="q" if int(k) == 0 else f"qsd{int(k)}")
                 for r in q.get("test_ratios", [])
-                if ratio is None or float(r) == float(ratio)]
+                if ratio is None or float(r) == float(ratio)
+                for k in self.seeds_at(r)]
 
     def stored(self, path):
         """The committed copy of a run (sweep.stored_runs/<its file name>) when there is
