@@ -49,8 +49,9 @@ chamber:
   # two cut planes rigid frictionless walls, a quarter of the grains), measured beside the
   # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run per packing seed too):
   # -26 %, -19 %, -3 % (4.5 and 6.8 with the 5 D_root travel; the flat planes loosen the
-  # soil along the axis), outside the seed spread below 6.8, so no sweep point runs in a
-  # quarter yet (from_ratio null; README, "The converged profile")
+  # soil along the axis), outside the seed spread below 6.8; at 6.8 over three packings each
+  # -1.1 +/- 2.2 %, inside it. No sweep point runs in a quarter yet (from_ratio null) until
+  # it is measured above 6.8 (README, "The converged profile")
   quarter: {from_ratio: null, test_ratios: [2.6, 4.5, 6.8]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
