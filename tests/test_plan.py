@@ -250,3 +250,54 @@ def test_quarter_chamber_runs_and_their_packings(tmp_path):
         ["growth_r6.8_c136_q", "growth_r6.8_c136_qsd1", "growth_r6.8_c136_qsd2"]
     smp = p.intruder_sample(15.0, 300, sector="quarter")
     assert smp["sector"] == "quarter" and "sector" not in p.intruder_sample(15.0, 300)
+
+
+def test_store_point_refuses_to_replace_a_differing_stored_piece(tmp_path):
+    """A run on a recompaction of its packing brings another compaction log: storing it must
+    not rewrite the stored log of the runs already on that packing (it once did, silently).
+    Nothing is copied when one piece conflicts; identical pieces are no conflict; the point's
+    table is derived and rewritten; --replace overwrites on purpose."""
+    from rootsweep.plan.stored import StoreConflict, copy_pieces, plan_copies
+
+    prod, stored = tmp_path / "results", tmp_path / "docs"
+    for d in (prod, stored):
+        d.mkdir()
+
+    def piece(folder, name, text):
+        (folder / name).write_text(text)
+        return str(folder / name)
+
+    table = [(piece(prod, "r6.8.md", "new table"), piece(stored, "r6.8.md", "old table"))]
+    run = [(piece(prod, "push.h5", "push run"), str(stored / "push.h5")),
+           (piece(prod, "push.log", "push log"), str(stored / "push.log")),
+           (piece(prod, "compact.log", "recompaction, porosity 0.4077"),
+            piece(stored, "compact.log", "compaction, porosity 0.4075"))]
+    same = [(piece(prod, "growth.h5", "growth run"), piece(stored, "growth.h5", "growth run"))]
+    with pytest.raises(StoreConflict, match="compact.log differs"):
+        plan_copies([table, same, run])
+    assert not (stored / "push.h5").exists()
+    assert (stored / "compact.log").read_text() == "compaction, porosity 0.4075"
+    assert (stored / "r6.8.md").read_text() == "old table"
+
+    # the new compaction's log stored under its own name: no conflict, the rest copied
+    (prod / "compact.log").write_text("compaction, porosity 0.4075")
+    copies, notes = plan_copies([table, same, run])
+    assert sorted(os.path.basename(b) for _, b in copies) == ["push.h5", "push.log", "r6.8.md"]
+    copy_pieces(copies)
+    assert (stored / "push.h5").read_text() == "push run"
+    assert (stored / "r6.8.md").read_text() == "new table"
+
+    # replace on purpose
+    (prod / "compact.log").write_text("recompaction, porosity 0.4077")
+    copies, _ = plan_copies([table, run], replace=True)
+    copy_pieces(copies)
+    assert (stored / "compact.log").read_text() == "recompaction, porosity 0.4077"
+
+    # a run not produced is skipped with a note; part of a run missing is an error
+    (prod / "push.h5").unlink()
+    _, notes = plan_copies([table, run])
+    assert any("already stored" in n for n in notes)
+    (prod / "push.h5").write_text("push run")
+    (prod / "push.log").unlink()
+    with pytest.raises(FileNotFoundError, match="push.log"):
+        plan_copies([table, run])

@@ -3,25 +3,29 @@ run files, job benchmarks and logs, its packings' compaction benchmarks and logs
 table (results/points/r<ratio>.md) under the stored folder's parent, so that the profile's
 analysis reads them instead of rerunning them (rootsweep.plan.SweepPlan.point_pieces).
 
-    python workflow/scripts/store_point.py config/converged.yaml 6.8 [2.6 ...]
+    python workflow/scripts/store_point.py config/converged.yaml 6.8 [2.6 ...] [--replace]
 
 Run the point first (snakemake -j2 results/points/r6.8.md --configfile
 config/converged.yaml); a run is stored with its benchmark and log or not at all, so part of
-a point's seeds can be committed, and the rest run later.
+a point's seeds can be committed, and the rest run later. A stored piece is never replaced
+by a different one unless --replace is given (rootsweep.plan.stored: a run on a recompaction
+of its packing would otherwise rewrite the stored compaction log of the runs already there);
+nothing is copied when one would be.
 """
 
 import copy
-import os
-import shutil
 import sys
 
 import yaml
 from snakemake.utils import update_config
 
 from rootsweep.plan import SweepPlan
+from rootsweep.plan.stored import StoreConflict, copy_pieces, plan_copies
 
 
 def main(argv):
+    replace = "--replace" in argv
+    argv = [a for a in argv if a != "--replace"]
     if len(argv) < 2:
         sys.exit(__doc__)
     cfg = yaml.safe_load(open("config/config.yaml"))
@@ -34,24 +38,18 @@ def main(argv):
         except ValueError:
             sys.exit(f"store_point: ratio {ratio!r} is not one of sweep.ratios {allowed} "
                      f"of {argv[0]}: nothing stored")
+    todo = []
     for ratio in argv[1:]:
-        table, *runs = plan.point_pieces(float(ratio))
-        # a run is stored with all its pieces or not at all; the point's table once every
-        # run of the point exists (the point rule needs them all)
-        for group in runs + [table]:
-            src = group[0][0]
-            if not os.path.exists(src):
-                done = os.path.exists(group[0][1])
-                print(f"point {ratio}: {src} " + (f"already stored ({group[0][1]})" if done
-                                                   else "not produced yet, not stored"))
-                continue
-            missing = [a for a, _ in group if not os.path.exists(a)]
-            if missing:
-                sys.exit(f"point {ratio}: {src} has no {missing}: not stored")
-            for a, b in group:
-                os.makedirs(os.path.dirname(b), exist_ok=True)
-                shutil.copy2(a, b)
-                print(f"{a} -> {b}")
+        try:
+            copies, notes = plan_copies(plan.point_pieces(float(ratio)), replace=replace)
+        except (StoreConflict, FileNotFoundError) as err:
+            sys.exit(f"store_point: point {ratio}: {err}")
+        todo += copies
+        for n in notes:
+            print(f"point {ratio}: {n}")
+    for line in copy_pieces(todo):
+        print(line)
+
 
 if __name__ == "__main__":
     main(sys.argv[1:])
