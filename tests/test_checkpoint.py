@@ -92,6 +92,13 @@ def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
     for name in SERIES:
         assert np.array_equal(a[name].values, b[name].values), name
     assert a.attrs["steps"] == b.attrs["steps"] and a.attrs["dt"] == b.attrs["dt"]
+    # the run records its packing's state and the soil ahead of its tip
+    src = store.read(intruder_packing)
+    assert a.attrs["packing_porosity"] == pytest.approx(float(src.attrs["porosity"]))
+    assert a.attrs["packing_steps"] == int(src.attrs["steps"])
+    for name in ("soil_porosity_ahead", "soil_porosity_near"):
+        assert 0.2 < a.attrs[name] < 0.8 and 0 < a.attrs[name + "_err"] < 0.01
+        assert a.attrs[name] == b.attrs[name]
 
 
 def test_checkpoint_of_other_settings_is_not_resumed(intruder_packing, tmp_path):

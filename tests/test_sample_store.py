@@ -117,3 +117,32 @@ def test_grain_count_fills_the_chamber():
     n = grain_count(cfg["sample"])
     v_grain = 4 / 3 * math.pi * (0.5e-3) ** 3 * (1 + 0.3 ** 2)  # <R^3> for uniform radii
     assert n == pytest.approx(0.61 * 0.02 ** 3 / v_grain, rel=0.01)
+
+
+def test_packing_state_names_the_friction_its_compaction_stopped_at():
+    """A run file records its packing's state (packing.packing_state): the friction of the
+    last 'compaction' / 'lower friction' stage, read from the stored JSON of the stages (here
+    the 6 D50 far-field packing's: tan(phi) lowered 15 times by 0.7, 19 -> 0.0937 deg), its porosity,
+    coordination and core stress; keys the packing lacks are left out, not guessed."""
+    stages = [["radius growth", 19.0, 14650, 0.430], ["compaction", 19.0, 32650, 0.4589]]
+    tan_phi = math.tan(math.radians(19.0))
+    for k in range(15):  # compaction.friction_factor 0.7 on tan(phi)
+        tan_phi *= 0.7
+        stages.append(["lower friction", math.degrees(math.atan(tan_phi)), 35650 + 3000 * k,
+                       0.45 - 0.003 * k])
+    last = math.degrees(math.atan(math.tan(math.radians(19.0)) * 0.7 ** 15))
+    stages.append(["equilibrium", 19.0, 82650, 0.4069])
+    attrs = dict(compaction_stages=json.dumps(stages), porosity=np.array([0.4069]),
+                 coordination_number=np.array([4.0104]), refined_core_stress=75722.7,
+                 steps=np.array([82650]), git_commit="a387208")
+    st = packing.packing_state(attrs)
+    assert st["packing_compaction_friction_deg"] == pytest.approx(last, rel=1e-12)
+    assert 0.0936 < last < 0.0938
+    assert st == pytest.approx(dict(packing_porosity=0.4069, packing_coordination=4.0104,
+                                    packing_core_stress=75722.7, packing_steps=82650,
+                                    packing_git_commit="a387208",
+                                    packing_compaction_friction_deg=last))
+    # reached at the starting friction: no lowering stage
+    assert packing.compaction_friction(stages[:2]) == 19.0
+    assert packing.compaction_friction(None) is None
+    assert packing.packing_state({"porosity": 0.41}) == {"packing_porosity": 0.41}

@@ -113,11 +113,13 @@ def _compact(args):
     ds = packing.to_dataset(s, attrs)
     store.write(ds, args.out)
     ckpt.unlink(missing_ok=True)  # the packing is complete: its checkpoint is spent
+    friction = packing.compaction_friction(info["stages"])
+    phi = "" if friction is None else f", target porosity reached at {friction:.3g} deg"
     print(f"{args.out}: {s.n} grains, porosity {ds.attrs['porosity']:.4f}, wall stresses "
           f"{', '.join(f'{v / 1e3:.2f}' for v in ds['wall_stress'].values)} kPa, "
           f"unbalanced {ds.attrs['unbalanced_force_ratio']:.4f}, coordination "
           f"{ds.attrs['coordination_number']:.3f}, {s.steps} steps, "
-          f"{info['wall_seconds']:.1f} s ({attrs['compaction_method']}){core}")
+          f"{info['wall_seconds']:.1f} s ({attrs['compaction_method']}){core}{phi}")
     return 0
 
 
@@ -281,6 +283,15 @@ def _penetrate(args):
     z_tip = float(s.intr[I_ZTIP])
     depth = travel_limit(pen, 2.0 * float(s.intr[I_R]), d50, z_tip - s.walls.pos[4])
     rule, check_every = stop_rule(pen)
+    # the soil the tip will travel through, before it moves: its porosity within 0.5 and
+    # 1 D_root of the axis (the packing's porosity is the whole box's, wall zones included)
+    from .dem.diagnostics import local_porosity
+    from .dem.intruder import I_AX, I_AY
+    soil = {}
+    for name, frac in (("soil_porosity_ahead", 0.5), ("soil_porosity_near", 1.0)):
+        n, err = local_porosity(s.pos, s.rad, s.walls.pos, (s.intr[I_AX], s.intr[I_AY]),
+                                frac * 2.0 * float(s.intr[I_R]), z_tip - depth, z_tip)
+        soil[name], soil[name + "_err"] = n, err
     bar = _progress_bar(f"{pen['mode']} ratio {args.ratio:g}")
 
     def progress(sy, rec, total, done):
@@ -348,6 +359,8 @@ def _penetrate(args):
         safety=r["safety"], time_step=s.time_step, density_scale=r["density_scale"],
         active_zone=int(r["active_zone"]), mean_frozen_fraction=r["mean_frozen_fraction"],
         refinement=int(bool(cfg["sample"].get("refinement"))), packing=str(args.packing), records=nt)
+    ds.attrs.update(packing.packing_state(src.attrs))
+    ds.attrs.update(soil)
     store.write(ds, args.out)
     ckpt.unlink(missing_ok=True)  # the run is complete: its checkpoint is spent
     p = r["pressure"]
@@ -358,7 +371,9 @@ def _penetrate(args):
           f"{tail.mean() / 1e6:.4g} MPa (raw; the steady verdict is the analysis'); "
           f"{r['steps']} steps, {r['wall_seconds']:.1f} s, "
           f"{r['particle_steps_per_s']:.3g} particle-steps/s, inertial number "
-          f"{r['inertial_number']:.2g}")
+          f"{r['inertial_number']:.2g}; soil ahead of the tip (within 0.5 / 1 D_root of the "
+          f"axis) at porosity {soil['soil_porosity_ahead']:.4f} / "
+          f"{soil['soil_porosity_near']:.4f} +/- {soil['soil_porosity_near_err']:.4f}")
     return 0
 
 

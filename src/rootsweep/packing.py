@@ -132,3 +132,41 @@ def from_dataset(ds, law=None, **overrides):
     s.steps = int(ds.attrs["steps"])
     s.time = float(ds.attrs["time"])
     return s
+
+
+def compaction_friction(stages):
+    """The friction (deg) at which a compaction reached its target porosity: the last
+    'compaction' or 'lower friction' stage of ``compaction_stages`` (a list of [name,
+    friction_deg, steps, porosity], or its JSON), or None without one. The porosity alone
+    does not fix a packing: two packings of one seed and grains at the same porosity were
+    reached at 1 deg and at 0.09 deg of friction (docs/reproduction/far_field/), and the
+    lower it had to go, the longer the friction-lowering protocol ran."""
+    import json
+    if isinstance(stages, (str, bytes)):
+        stages = json.loads(stages)
+    phi = None
+    for name, deg, *_ in stages or []:
+        if name in ("compaction", "lower friction"):
+            phi = float(deg)
+    return phi
+
+
+def packing_state(attrs):
+    """The packing's state a run file records beside its own (``packing_*`` attributes):
+    porosity, coordination, steps, the friction its compaction stopped at, the refined
+    core's stress and the commit that made it, each where the packing file has it."""
+    out = {}
+    for key, name in (("porosity", "packing_porosity"),
+                      ("coordination_number", "packing_coordination"),
+                      ("refined_core_stress", "packing_core_stress"),
+                      ("mean_stress", "packing_mean_stress")):
+        if key in attrs:
+            out[name] = float(np.asarray(attrs[key]).ravel()[0])
+    if "steps" in attrs:
+        out["packing_steps"] = int(np.asarray(attrs["steps"]).ravel()[0])
+    if "git_commit" in attrs:
+        out["packing_git_commit"] = str(attrs["git_commit"])
+    phi = compaction_friction(attrs.get("compaction_stages"))
+    if phi is not None:
+        out["packing_compaction_friction_deg"] = phi
+    return out

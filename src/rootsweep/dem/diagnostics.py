@@ -204,3 +204,36 @@ def contacts_per_particle(system):
     c = contact_table(s)
     pi, pw, ov, fm = wall_contacts(s.pos, s.rad, s.walls.pos, s.walls.mode, s.law.Ec)
     return (2.0 * len(c["i"]) + len(pi)) / s.n
+
+
+def local_porosity(pos, rad, box, centre_xy, radius, z_lo, z_hi, samples=200_000, seed=0):
+    """Porosity of the soil in the cylinder of ``radius`` about the vertical axis through
+    ``centre_xy`` between heights z_lo and z_hi, cut by the box (wall positions x-, x+, y-, y+,
+    z-, z+: a quarter chamber's cylinder is its quarter), by Monte Carlo: the fraction of
+    ``samples`` uniform points of the region that lie in no grain, with its binomial standard
+    error sqrt(n (1 - n) / samples). Returns (porosity, standard error). The whole box's
+    porosity hides where the pores are: a packing's wall zones are loose, so the soil the tip
+    meets can be denser or looser than the target (docs/reproduction/far_field/)."""
+    from scipy.spatial import cKDTree
+    rng = np.random.default_rng(seed)
+    lo = np.array([max(box[0], centre_xy[0] - radius), max(box[2], centre_xy[1] - radius),
+                   max(box[4], z_lo)])
+    hi = np.array([min(box[1], centre_xy[0] + radius), min(box[3], centre_xy[1] + radius),
+                   min(box[5], z_hi)])
+    if np.any(hi <= lo):
+        raise ValueError("local_porosity: the cylinder does not meet the box")
+    pts = np.empty((0, 3))
+    while len(pts) < samples:  # rejection from the bounding box of cylinder and box
+        p = lo + (hi - lo) * rng.random((2 * samples, 3))
+        inside = np.hypot(p[:, 0] - centre_xy[0], p[:, 1] - centre_xy[1]) <= radius
+        pts = np.concatenate([pts, p[inside]])
+    pts = pts[:samples]
+    near = (pos[:, 2] > lo[2] - rad) & (pos[:, 2] < hi[2] + rad) & \
+        (np.hypot(pos[:, 0] - centre_xy[0], pos[:, 1] - centre_xy[1]) < radius + rad)
+    c, r = pos[near], rad[near]
+    solid = np.zeros(samples, dtype=bool)
+    if len(c):  # every sample point within some grain's radius of its centre
+        hits = cKDTree(pts).query_ball_point(c, r)
+        solid[np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])] = True
+    n = float(np.mean(~solid))
+    return n, math.sqrt(n * (1.0 - n) / samples)
