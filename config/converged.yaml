@@ -30,8 +30,13 @@ sample:
   # one factor (a fraction of a percent) until the core carries the pressure
   # (scenes/sample.py Compaction._core_servo); below 15 none, as every committed packing
   # checkpoint_every 20,000: the 15 compaction runs about 35 steps a second (198,000 grains)
+  # core_servo_step 1e-3, core_servo_max 0.03: the 15 quarter's core was loose (28 kPa after
+  # 0.33 % of the first law, 180,650 steps); from that checkpoint the chord-and-halving servo
+  # took 23 chunks and 2.0 % of the core's radii to 97.95 kPa (scenes/sample.py _core_servo),
+  # beyond the default 1 %: the core's grains end 2 % larger than drawn (D_root / D50 of the
+  # core 14.7, recorded as core_servo_scale)
   compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
-               checkpoint_every: 20000}
+               core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000}
   # the chamber study's refinement (scenes/refinement.py): R_ref = max(1 D_root, 5 D50), then
   # shells 1.5x coarser out to max(3 D50, 0.44 D_root) grains: 3 D50 up to D_root/D50 = 6.8
   # (every committed point), 6.6 D50 at 15, where the coarsest grains are then the same

@@ -184,6 +184,37 @@ def test_core_servo_reloads_an_unloaded_core():
     assert np.mean(np.abs(ratio[core] - 0.998 * st["core_scale"]) > 1e-12) < 0.05
 
 
+def test_core_servo_reloads_a_loose_core_in_few_chunks():
+    """A loose core (the 15 quarter's: 28 kPa, its grains closing gaps before they press):
+    the unservoed packing's core radii shrunk by 2 %, a hundred times the relative overlap
+    that carries 100 kPa. A servo stepping by the deficit over Ec alone moves at most 2e-4 a
+    chunk (the deficit at most 100 kPa), so it needs over 100 chunks to regrow 2 %; the
+    chord stiffness lets it take core_servo_step (1e-3) steps, and halving at each change of
+    sign stops it in the band, in equilibrium, in well under that."""
+    smp0, s, c0, full = _core_servo_scene(None)
+    p, band = smp0["pressure"], 3.0 * smp0["stress_tol"] * smp0["pressure"]
+    smp = dict(smp0, compaction=dict(smp0["compaction"], core_servo_from_ratio=3.0,
+                                     core_servo_step=1e-3, core_servo_max=0.05))
+    core = np.empty(s.n, dtype=bool)
+    core[s.ids] = S.core_grains(s, smp)
+    rad = s.by_id("rad")
+    rad[core] *= 0.98
+    s.set_radii(rad)
+    s.run(1)
+    assert S.refined_core(s, smp)[1] < 0.1 * p
+    c = S.Compaction(smp)
+    st = {"stage": "core", "core_scale": 1.0}
+    chunks = 0
+    while st["stage"] != "done":
+        c._core_servo(s, st)
+        chunks += 1
+        assert chunks <= 60, (st["core_scale"], st["core_stress"])
+    assert abs(S.refined_core(s, smp)[1] - p) <= band
+    ok, sig, ub = S.is_equilibrated(s, p, smp["stress_tol"], smp["unbalanced_tol"])
+    assert ok, (sig, ub)
+    assert 1.01 < st["core_scale"] < 1.0 + smp["compaction"]["core_servo_max"]
+
+
 def test_core_servo_ends_the_compaction_when_switched_on():
     """compaction.core_servo_from_ratio in the protocol: the compaction ends with the core
     servo's stage, the refined core within 3 x stress_tol of the pressure in equilibrium,

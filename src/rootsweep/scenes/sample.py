@@ -339,32 +339,56 @@ class Compaction:
 
     def _core_servo(self, s, st):
         """One chunk of the core servo (compaction.core_servo_from_ratio): the radii of the
-        grains within R_ref of the axis grow (or shrink) by one common factor, proportional
-        to the refined core's stress deficit over the contact modulus (Kn = Ec R: a relative
-        overlap of the order of sigma / Ec carries sigma), at most core_servo_step per chunk,
-        the walls held at the pressure, until the core's mean stress is within
-        3 x stress_tol of the pressure and the packing is in equilibrium. A local
-        stress-controlled radius expansion (the core's grains change by a fraction of a
-        percent, recorded as core_scale): growth compaction leaves a refined core shielded
-        by its coarse shells (measured at D_root/D50 = 15: 68.9 kPa of 100)."""
+        grains within R_ref of the axis grow (or shrink) by one common factor, the walls held
+        at the pressure, until the core's mean stress is within 3 x stress_tol of the
+        pressure and the packing is in equilibrium. A local stress-controlled radius
+        expansion (the core's grains change by a fraction of a percent, recorded as
+        core_scale): growth compaction leaves a refined core shielded by its coarse shells
+        (measured at D_root/D50 = 15: 68.9 kPa of 100 in the full chamber, 28 kPa in the
+        quarter).
+
+        The step is the stress deficit over the core's stiffness d sigma / d ln(scale), at
+        most core_servo_step per chunk, halved at each change of the deficit's sign: the
+        stiffness is first the contact modulus (Kn = Ec R: a relative overlap of sigma / Ec
+        carries sigma, a jammed core's), then the chord measured since the servo started
+        when that is softer (a loose core: its grains close gaps before they press; measured
+        in the 15 quarter from a checkpoint: 28 kPa after 0.33 %, a chord of about 3.5 MPa,
+        a hundred times softer than Ec, so that the first law's steps would have taken some
+        600,000 steps). The halving is what converges: the stress read one chunk after a
+        step overshoots the relaxed one (103.6 kPa right after a step, 87 kPa at the same
+        scale two chunks on), so that no secant through past readings can be trusted near
+        the target, while a shrinking step bounds the walk about it.
+        """
         smp, c = self.smp, self.smp["compaction"]
         p = smp["pressure"]
         ok, sig, ub = self._chunk(s, f"core servo, core radii x {st['core_scale']:.6f}")
-        sigma = refined_core(s, smp)[1]
-        st["core_stress"] = float(sigma)
+        sigma = float(refined_core(s, smp)[1])
+        scale = st["core_scale"]
+        st["core_stress"] = sigma
         if ok and abs(sigma - p) <= 3.0 * smp["stress_tol"] * p:
             self.stages.append(("core servo", smp["contact"]["phi_c_deg"], s.steps,
                                 dg.porosity(s)))
             st["stage"] = "done"
             return
-        cap = c["core_servo_step"]
-        step = min(cap, max(-cap, (p - sigma) / s.law.Ec))
-        scale = st["core_scale"] * (1.0 + step)
-        if abs(scale - 1.0) > c["core_servo_max"]:
+        st.setdefault("core_start", [scale, sigma])
+        sign = 1 if sigma < p else -1
+        if abs(sigma - p) > 3.0 * smp["stress_tol"] * p:
+            if st.get("core_sign", sign) != sign:
+                st["core_flips"] = st.get("core_flips", 0) + 1
+            st["core_sign"] = sign
+        stiff = s.law.Ec
+        if scale != st["core_start"][0]:
+            chord = (sigma - st["core_start"][1]) / math.log(scale / st["core_start"][0])
+            if chord > 0.0:
+                stiff = min(stiff, chord)
+        cap = c["core_servo_step"] / 2.0 ** st.get("core_flips", 0)
+        step = min(cap, max(-cap, (p - sigma) / stiff))
+        new = scale * (1.0 + step)
+        if abs(new - 1.0) > c["core_servo_max"]:
             raise ConfigError(
                 f"sample.compaction.core_servo_from_ratio: the refined core carries "
                 f"{sigma / 1e3:.3g} kPa of the {p / 1e3:g} kPa pressure and would need its "
-                f"radii scaled by {scale:.4f}, beyond compaction.core_servo_max = "
+                f"radii scaled by {new:.4f}, beyond compaction.core_servo_max = "
                 f"{c['core_servo_max']}: the coarse shells hold it. Use fewer or finer shells "
                 f"(refinement.factor, max_scale) or raise core_servo_max (allowed (0, 0.05]).")
         rad = s.by_id("rad")
@@ -372,7 +396,7 @@ class Compaction:
         core[s.ids] = core_grains(s, smp)
         rad[core] *= 1.0 + step
         s.set_radii(rad)
-        st["core_scale"] = scale
+        st["core_scale"] = new
 
     def _start_servo(self, s):
         s.walls.servo(self.smp["pressure"], servo_walls(self.smp))
