@@ -352,9 +352,9 @@ class Compaction:
         stiffness is first the contact modulus (Kn = Ec R: a relative overlap of sigma / Ec
         carries sigma, a jammed core's), then the chord measured since the servo started
         when that is softer (a loose core: its grains close gaps before they press; measured
-        in the 15 quarter from a checkpoint: 28 kPa after 0.33 %, a chord of about 3.5 MPa,
-        a hundred times softer than Ec, so that the first law's steps would have taken some
-        600,000 steps). The halving is what converges: the stress read one chunk after a
+        in the 15 quarter from a checkpoint: 28 kPa after 0.33 %, a chord of about 3.6 MPa,
+        over a hundred times softer than Ec: the first law's 1.5e-4 a chunk would have needed
+        over 110 chunks for the 2 % it took). The halving is what converges: the stress read one chunk after a
         step overshoots the relaxed one (103.6 kPa right after a step, 87 kPa at the same
         scale two chunks on), so that no secant through past readings can be trusted near
         the target, while a shrinking step bounds the walk about it.
