@@ -36,7 +36,10 @@ ZONE_REACH = 2.1   # active grains: within ZONE_REACH x the zone radius of the t
 DT_REF = 2.0e-7  # s, safety 0.5, D50 = 1 mm, Table I law (measured: 1.96e-7 - 2.07e-7)
 COMPACTION_STEPS = 150_000  # median of the default profile's compactions
 # radius growth (sample.compaction.method = growth): 38,600-46,850 steps measured over the
-# chamber studies' packings, 5,875-52,202 grains (benchmarks/README.md)
+# chamber studies' packings, 5,875-52,202 grains (benchmarks/README.md). Packings with shells
+# coarser than 3 D50 take longer: their porosity target is reached only at a friction near
+# zero (6 D50 at 6.8: 82,650 steps; the 10 quarter, 4.4 D50: 92,500; the 15 quarter, 6.6 D50,
+# with the core servo: about 204,000), so this row is low by 2-4x there (measured 2026-12-22)
 GROWTH_COMPACTION_STEPS = 45_000
 
 
