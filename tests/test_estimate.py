@@ -67,6 +67,23 @@ def test_a_refined_grown_slab_profile_is_estimated_as_laid_out():
         run_cost(6.8, 68, cfg, 1.0, 2.0e6)[0] * COMPACTION_STEPS / 2.0e6 / 3600.0)
 
 
+def test_coarse_shells_take_the_measured_coarse_compaction_count():
+    """Radius growth with sample.refinement.max_scale_per_root: a ratio whose coarsest shell
+    is at most 3 D50 gets GROWTH_COMPACTION_STEPS, one whose shells are coarser (0.44 x 15 =
+    6.6 D50) GROWTH_COMPACTION_STEPS_COARSE; without max_scale_per_root neither changes."""
+    from rootsweep.estimate import (GROWTH_COMPACTION_STEPS, GROWTH_COMPACTION_STEPS_COARSE,
+                                    compaction_steps)
+    cfg = {"sample": {"compaction": {"method": "growth"},
+                      "refinement": {"per_root": 1.0, "per_d50": 5.0, "factor": 1.5,
+                                     "max_scale": 3.0, "max_scale_per_root": 0.44}}}
+    assert compaction_steps(cfg, 6.8) == GROWTH_COMPACTION_STEPS  # 0.44 x 6.8 = 2.99 D50
+    assert compaction_steps(cfg, 10) == GROWTH_COMPACTION_STEPS_COARSE  # 4.4 D50
+    assert compaction_steps(cfg, 15) == GROWTH_COMPACTION_STEPS_COARSE
+    assert GROWTH_COMPACTION_STEPS_COARSE > 3 * GROWTH_COMPACTION_STEPS
+    del cfg["sample"]["refinement"]["max_scale_per_root"]
+    assert compaction_steps(cfg, 15) == GROWTH_COMPACTION_STEPS
+
+
 def test_a_quarter_ratio_is_estimated_as_its_quarter_packing():
     """chamber.quarter.from_ratio: the estimate counts the quarter packing the compaction
     lays out (a quarter of the full chamber's shells), and the quarter test rows a quarter

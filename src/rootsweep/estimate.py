@@ -6,7 +6,8 @@ grains  = (D_chamber^2 H_chamber - intruder volume inside) (1 - porosity) / mean
           packing's count in that chamber (shell by shell); a quarter of it from
           chamber.quarter.from_ratio on
 steps   = compaction steps (measured on the default profile's packings, per grain count
-          independent to first order; radius growth: GROWTH_COMPACTION_STEPS) + penetration steps travel / (v dt sqrt(s)), the
+          independent to first order; radius growth: GROWTH_COMPACTION_STEPS, or _COARSE for shells coarser
+          than 3 D50) + penetration steps travel / (v dt sqrt(s)), the
           travel the profile's limit (max_travel: an upper bound, runs stop once steady; or
           depth_fraction of the distance to the bottom), s the run's mass scaling
           (sweep.inertial_target); points below sweep.seeds_below and at sweep.seed_ratios count once per seed
@@ -36,11 +37,15 @@ ZONE_REACH = 2.1   # active grains: within ZONE_REACH x the zone radius of the t
 DT_REF = 2.0e-7  # s, safety 0.5, D50 = 1 mm, Table I law (measured: 1.96e-7 - 2.07e-7)
 COMPACTION_STEPS = 150_000  # median of the default profile's compactions
 # radius growth (sample.compaction.method = growth): 38,600-46,850 steps measured over the
-# chamber studies' packings, 5,875-52,202 grains (benchmarks/README.md). Packings with shells
-# coarser than 3 D50 take longer: their porosity target is reached only at a friction near
-# zero (6 D50 at 6.8: 82,650 steps; the 10 quarter, 4.4 D50: 92,500; the 15 quarter, 6.6 D50,
-# with the core servo: about 204,000), so this row is low by 2-4x there (measured 2026-12-22)
+# chamber studies' packings, 5,875-52,202 grains (benchmarks/README.md), shells of at most 3 D50
 GROWTH_COMPACTION_STEPS = 45_000
+# packings whose shells are coarser than 3 D50 reach the porosity target only at a friction
+# near zero, after many more lowerings: 82,650 steps (6 D50 shells at 6.8), 92,500 (the 10
+# quarter, 4.4 D50), 180,650 (the 15 quarter, 6.6 D50, then the core servo's 23 chunks);
+# measured 2026-12-22, the count not monotone in the shell size (the schedule's last lowerings
+# are a collapse), so the estimate takes the largest measured, an upper bound
+GROWTH_COMPACTION_STEPS_COARSE = 181_000
+COARSE_SHELL_SCALE = 3.0  # shells coarser than this (of D50): GROWTH_COMPACTION_STEPS_COARSE
 
 
 def mean_grain_volume(d50, spread=0.3):
@@ -108,11 +113,22 @@ def sample_refined_grains(ratio, cd50, cfg):
                                 intruder_volume(ratio * d50, height - tip))[2].sum())
 
 
-def compaction_steps(cfg):
-    """Steps of one compaction: COMPACTION_STEPS for the wall servo, GROWTH_COMPACTION_STEPS
-    for radius growth (sample.compaction.method)."""
-    method = (cfg["sample"].get("compaction") or {}).get("method", "walls")
-    return GROWTH_COMPACTION_STEPS if method == "growth" else COMPACTION_STEPS
+def compaction_steps(cfg, ratio=None):
+    """Steps of one compaction: COMPACTION_STEPS for the wall servo; for radius growth
+    (sample.compaction.method) GROWTH_COMPACTION_STEPS, or GROWTH_COMPACTION_STEPS_COARSE
+    where the packing of this ratio has shells coarser than COARSE_SHELL_SCALE D50
+    (sample.refinement's largest scale, scenes.refinement.largest_scale)."""
+    smp = cfg["sample"]
+    method = (smp.get("compaction") or {}).get("method", "walls")
+    if method != "growth":
+        return COMPACTION_STEPS
+    ref = smp.get("refinement")
+    if ratio and ref:
+        from .scenes.refinement import largest_scale
+        ref = dict({"max_scale": 4.0, "max_scale_per_root": 0.0}, **ref)
+        if largest_scale(ref, float(ratio), 1.0) > COARSE_SHELL_SCALE + 1e-9:
+            return GROWTH_COMPACTION_STEPS_COARSE
+    return GROWTH_COMPACTION_STEPS
 
 
 def active_grains(ratio, cfg, n):
@@ -173,7 +189,7 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
         n = n if nr is None else nr
         na = active_grains(ratio, cfg, n)
         work = na + FROZEN_COST * (n - na)
-    return n, work * steps / rate / 3600.0, n * compaction_steps(cfg) / rate / 3600.0
+    return n, work * steps / rate / 3600.0, n * compaction_steps(cfg, ratio) / rate / 3600.0
 
 
 def seeds(ratio, cfg):
