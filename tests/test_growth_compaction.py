@@ -239,3 +239,21 @@ def test_core_servo_ends_the_compaction_when_switched_on():
         assert np.mean(grown_ == core) > 0.98 and grown_.sum() > 100
     else:
         assert not grown_.any()
+
+
+@pytest.mark.parametrize("chunks", [5])  # 5, not the default 3: a count the code could not have by default
+def test_each_friction_is_held_for_round_chunks(chunks):
+    """compaction.round_chunks: the friction is lowered every round_chunks chunks (the stages'
+    'lower friction' entries that many chunks apart, each friction tan(phi) x friction_factor
+    of the last), 3 by default as every committed packing was made."""
+    smp = _refined_slab(0.05, 0.01, friction_start_deg=19.0, round_chunks=chunks)
+    smp["porosity"] = 0.40
+    c = S.Compaction(smp)
+    c.run()
+    low = [st for st in c.stages if st[0] == "lower friction"]
+    assert len(low) >= 2, c.stages
+    gaps = np.diff([st[2] for st in low])
+    assert np.all(gaps == chunks * smp["compaction"]["chunk"]), gaps
+    tans = np.tan(np.radians([st[1] for st in low if st[1] > 0]))
+    assert np.allclose(tans[1:] / tans[:-1], smp["compaction"]["friction_factor"], rtol=1e-12)
+    assert cfgmod.validate({"sample": {}})["sample"]["compaction"]["round_chunks"] == 3

@@ -428,7 +428,8 @@ class Compaction:
                 st["tan_phi"] = math.tan(math.radians(st["phi"]))
                 st["stage"], st["k"] = "lower", 0
         elif stage == "lower":
-            # 2. lower the friction while the porosity is above target: three chunks a round
+            # 2. lower the friction while the porosity is above target: compaction.round_chunks
+            # chunks a round (3 for every committed packing)
             if st["k"] == 0:
                 if not dg.porosity(s) > target:
                     st["stage"] = "frictionless" if st["tan_phi"] == 0.0 else "check"
@@ -446,7 +447,7 @@ class Compaction:
                 s.law = dataclasses.replace(s.law, phi_c_deg=st["phi"])
             self._chunk(s, f"friction lowered to {st['phi']:.2f} deg")
             st["k"] += 1
-            if st["k"] == 3:
+            if st["k"] >= smp["compaction"]["round_chunks"]:
                 self.stages.append(("lower friction", st["phi"], s.steps, dg.porosity(s)))
                 st["k"] = 0
         elif stage == "frictionless":

@@ -49,6 +49,7 @@ properties:
           friction_start_deg: {type: number, minimum: 0, exclusiveMaximum: 90, default: 19.0, description: contact friction of the first compaction stage}
           friction_factor: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.7, description: tan(phi) is multiplied by this while the porosity is above target}
           chunk: {type: integer, minimum: 10, default: 1000, description: steps between checks}
+          round_chunks: {type: integer, minimum: 1, maximum: 100, default: 3, description: "chunks at each friction before the porosity is judged again and the friction lowered (3: every committed packing). Measured: with shells coarser than 3 D50 three chunks a round leave the densification rate-limited (the porosity falls by about the same amount each round whatever the friction: 0.0006-0.0016 at 6.6 D50 against 0.004-0.010 at 3 D50), so the target is reached only near zero friction"}
           max_steps: {type: integer, minimum: 1000, default: 3000000}
           method: {type: string, enum: [walls, growth], default: walls, description: "walls: the six walls servo a loose cloud to the pressure; growth: the cloud shrunk into a box of the chamber's shape, every radius grown by one factor to full size (the stress builds in every shell at once: a refined packing's coarse shells do not arch over its core), then the walls protocol from there"}
           growth_slack: {type: number, exclusiveMinimum: 0, maximum: 0.2, default: 0.02, description: "growth: the box holds the full-size grains at porosity + this"}
