@@ -99,6 +99,11 @@ def test_killed_run_resumes_bit_for_bit(intruder_packing, tmp_path):
     for name in ("soil_porosity_ahead", "soil_porosity_near"):
         assert 0.2 < a.attrs[name] < 0.8 and 0 < a.attrs[name + "_err"] < 0.01
         assert a.attrs[name] == b.attrs[name]
+    # and its contact network there (a jammed packing: a few contacts a grain, some rattlers)
+    assert 2.0 < a.attrs["soil_coordination_near"] < 8.0
+    assert 0.0 <= a.attrs["soil_rattlers_near"] < 0.5
+    for name in ("soil_coordination_near", "soil_rattlers_near"):
+        assert a.attrs[name] == b.attrs[name]
 
 
 def test_checkpoint_of_other_settings_is_not_resumed(intruder_packing, tmp_path):

@@ -1,6 +1,7 @@
 """The ``rootsweep`` command line."""
 
 import argparse
+import math
 import os
 import sys
 
@@ -292,6 +293,14 @@ def _penetrate(args):
         n, err = local_porosity(s.pos, s.rad, s.walls.pos, (s.intr[I_AX], s.intr[I_AY]),
                                 frac * 2.0 * float(s.intr[I_R]), z_tip - depth, z_tip)
         soil[name], soil[name + "_err"] = n, err
+    # and its contact network there: contacts per grain and the rattlers (no contact), of the
+    # grains within 1 D_root of the axis over the travel (analysis.soil_state)
+    from .analysis.soil_state import contact_counts
+    zc = contact_counts(s.pos, s.rad)
+    near = (np.hypot(s.pos[:, 0] - s.intr[I_AX], s.pos[:, 1] - s.intr[I_AY]) <
+            2.0 * float(s.intr[I_R])) & (s.pos[:, 2] >= z_tip - depth) & (s.pos[:, 2] < z_tip)
+    soil["soil_coordination_near"] = float(zc[near].mean()) if near.any() else float("nan")
+    soil["soil_rattlers_near"] = float(np.mean(zc[near] == 0)) if near.any() else float("nan")
     bar = _progress_bar(f"{pen['mode']} ratio {args.ratio:g}")
 
     def progress(sy, rec, total, done):
@@ -373,7 +382,9 @@ def _penetrate(args):
           f"{r['particle_steps_per_s']:.3g} particle-steps/s, inertial number "
           f"{r['inertial_number']:.2g}; soil ahead of the tip (within 0.5 / 1 D_root of the "
           f"axis) at porosity {soil['soil_porosity_ahead']:.4f} / "
-          f"{soil['soil_porosity_near']:.4f} +/- {soil['soil_porosity_near_err']:.4f}")
+          f"{soil['soil_porosity_near']:.4f} +/- {soil['soil_porosity_near_err']:.4f}, "
+          f"coordination {soil['soil_coordination_near']:.2f}, rattlers "
+          f"{100 * soil['soil_rattlers_near']:.1f} % (within 1 D_root)")
     return 0
 
 
@@ -400,6 +411,31 @@ def _estimate(args):
     for stage, ch in by_stage.items():
         print(f"| **{stage}** | all | | **{ch:,.1f}** |")
     print(f"| **total** | | | **{total:,.1f}** |")
+    return 0
+
+
+def _rings_arg(text):
+    try:
+        edges = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        edges = ()
+    if len(edges) < 2 or edges[0] < 0 or any(b <= a for a, b in zip(edges[:-1], edges[1:])) \
+            or not all(map(math.isfinite, edges)):
+        raise argparse.ArgumentTypeError(
+            f"--rings {text!r}: two or more comma-separated ring edges in D_root, rising "
+            f"from >= 0 (e.g. 0,0.5,1,2)")
+    return edges
+
+
+def _soil(args):
+    from .analysis.soil_state import format_profile, packing_profile
+    from .dem.system import ConfigError
+    ds = read_packing(args.packing)
+    try:
+        rings, info = packing_profile(ds, args.rings, args.depth, args.samples)
+    except ValueError as e:
+        raise ConfigError(f"--packing {args.packing}: {e}") from None
+    print(format_profile(rings, info))
     return 0
 
 
@@ -456,6 +492,16 @@ def build_parser():
                    help="YAML whose 'penetration' section replaces the packing's")
     q.add_argument("--out", required=True)
     q.set_defaults(func=_penetrate)
+    o = sub.add_parser("soil", help="the soil a packing gives the intruder: porosity, "
+                                    "coordination and rattlers in rings about its axis")
+    o.add_argument("--packing", required=True, help="packing compacted around the intruder")
+    o.add_argument("--rings", type=_rings_arg, default=(0.0, 0.5, 1.0, 2.0, 4.0, 8.0),
+                   help="ring edges in D_root, rising from >= 0 (default 0,0.5,1,2,4,8)")
+    o.add_argument("--depth", type=_arg("depth", float, 0, lo_open=True), default=5.0,
+                   help="D_root of soil below the tip (default 5; 1 D_root kept above the base)")
+    o.add_argument("--samples", type=_arg("samples", int, 1000, 10_000_000), default=200_000,
+                   help="Monte Carlo points per ring")
+    o.set_defaults(func=_soil)
     e = sub.add_parser("estimate", help="core-hours of a workflow profile from measured throughput")
     e.add_argument("--config", required=True, help="workflow config (config/paper.yaml)")
     e.add_argument("--rate", type=float, default=2.0e6,

@@ -206,14 +206,16 @@ def contacts_per_particle(system):
     return (2.0 * len(c["i"]) + len(pi)) / s.n
 
 
-def local_porosity(pos, rad, box, centre_xy, radius, z_lo, z_hi, samples=200_000, seed=0):
+def local_porosity(pos, rad, box, centre_xy, radius, z_lo, z_hi, samples=200_000, seed=0,
+                   inner=0.0):
     """Porosity of the soil in the cylinder of ``radius`` about the vertical axis through
     ``centre_xy`` between heights z_lo and z_hi, cut by the box (wall positions x-, x+, y-, y+,
     z-, z+: a quarter chamber's cylinder is its quarter), by Monte Carlo: the fraction of
     ``samples`` uniform points of the region that lie in no grain, with its binomial standard
     error sqrt(n (1 - n) / samples). Returns (porosity, standard error). The whole box's
     porosity hides where the pores are: a packing's wall zones are loose, so the soil the tip
-    meets can be denser or looser than the target (docs/reproduction/far_field/)."""
+    meets can be denser or looser than the target (docs/reproduction/far_field/).
+    inner > 0: the ring between inner and radius (the same points as the cylinder's when 0)."""
     from scipy.spatial import cKDTree
     rng = np.random.default_rng(seed)
     lo = np.array([max(box[0], centre_xy[0] - radius), max(box[2], centre_xy[1] - radius),
@@ -225,7 +227,8 @@ def local_porosity(pos, rad, box, centre_xy, radius, z_lo, z_hi, samples=200_000
     pts = np.empty((0, 3))
     while len(pts) < samples:  # rejection from the bounding box of cylinder and box
         p = lo + (hi - lo) * rng.random((2 * samples, 3))
-        inside = np.hypot(p[:, 0] - centre_xy[0], p[:, 1] - centre_xy[1]) <= radius
+        rho = np.hypot(p[:, 0] - centre_xy[0], p[:, 1] - centre_xy[1])
+        inside = (rho <= radius) & (rho >= inner)
         pts = np.concatenate([pts, p[inside]])
     pts = pts[:samples]
     near = (pos[:, 2] > lo[2] - rad) & (pos[:, 2] < hi[2] + rad) & \
