@@ -35,8 +35,17 @@ sample:
   # took 23 chunks and 2.0 % of the core's radii to 97.95 kPa (scenes/sample.py _core_servo),
   # beyond the default 1 %: the core's grains end 2 % larger than drawn (D_root / D50 of the
   # core 14.7, recorded as core_servo_scale)
+  # long_rounds_from_ratio 10: with shells coarser than 3 D50 (4.4 D50 at 10, 6.6 at 15) three
+  # chunks at each friction leave the densification rate-limited: the 15 quarter reached the
+  # porosity only frictionless, its soil near the tip at 0.415-0.43 with coordination 2.1-2.6
+  # and 30-38 % rattlers (the 6.8 packings: 0.387-0.398, 4.0-4.9, 8-20 %); the 10 quarter at
+  # 0.07 deg with its core at 34.2 kPa (refused). Nine chunks a round: the 10 quarter reached
+  # it at 3.31 deg (the 3 D50 packings: 2.3-3.3), core 100.1 kPa, coordination 4.4-4.9, the
+  # 6.8 quarters' soil (`rootsweep soil`; README, "Ratio 15"); below 10 three, as every
+  # committed packing
   compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
-               core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000}
+               core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000,
+               long_rounds_from_ratio: 10.0, long_round_chunks: 9}
   # the chamber study's refinement (scenes/refinement.py): R_ref = max(1 D_root, 5 D50), then
   # shells 1.5x coarser out to max(3 D50, 0.44 D_root) grains: 3 D50 up to D_root/D50 = 6.8
   # (every committed point), 6.6 D50 at 15, where the coarsest grains are then the same

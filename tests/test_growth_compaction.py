@@ -257,3 +257,15 @@ def test_each_friction_is_held_for_round_chunks(chunks):
     tans = np.tan(np.radians([st[1] for st in low if st[1] > 0]))
     assert np.allclose(tans[1:] / tans[:-1], smp["compaction"]["friction_factor"], rtol=1e-12)
     assert cfgmod.validate({"sample": {}})["sample"]["compaction"]["round_chunks"] == 3
+
+
+def test_long_rounds_apply_from_their_ratio_to_refined_packings():
+    from rootsweep.scenes.sample import round_chunks
+    smp = _refined_slab(0.05, 0.01, long_rounds_from_ratio=3.0, long_round_chunks=7)
+    assert round_chunks(smp) == 7  # ratio 3 >= 3
+    smp["compaction"]["long_rounds_from_ratio"] = 3.5
+    assert round_chunks(smp) == 3
+    smp["compaction"]["long_rounds_from_ratio"] = None
+    assert round_chunks(smp) == 3
+    smp["compaction"]["long_rounds_from_ratio"], smp["refinement"] = 1.0, None
+    assert round_chunks(smp) == 3  # an unrefined packing keeps the default

@@ -256,6 +256,22 @@ def growth_coordination(s, smp):
     return float(np.max(z[n > 0] / n[n > 0]))
 
 
+def round_chunks(smp):
+    """Chunks held at each friction before it is lowered: compaction.long_round_chunks for a
+    refined packing with D_root/D50 at or above compaction.long_rounds_from_ratio, else
+    compaction.round_chunks (3, every packing committed before them). Measured on the 10
+    quarter (4.4 D50 shells): 3 chunks a round reached the porosity at 0.07 deg with the core
+    at 34.2 kPa (refused), 9 at 3.31 deg with the core at 100.1 kPa and the soil of the 6.8
+    packings (README, "Ratio 15")."""
+    c = smp["compaction"]
+    start = c.get("long_rounds_from_ratio")
+    it = smp.get("intruder") or {}
+    if smp.get("refinement") and start is not None and \
+            float(it.get("ratio", 0.0)) >= float(start):
+        return int(c["long_round_chunks"])
+    return int(c["round_chunks"])
+
+
 def by_core_servo(smp):
     """Whether a compaction ends with the core servo (compaction.core_servo_from_ratio): a
     refined packing with D_root/D50 at or above it."""
@@ -428,8 +444,8 @@ class Compaction:
                 st["tan_phi"] = math.tan(math.radians(st["phi"]))
                 st["stage"], st["k"] = "lower", 0
         elif stage == "lower":
-            # 2. lower the friction while the porosity is above target: compaction.round_chunks
-            # chunks a round (3 for every committed packing)
+            # 2. lower the friction while the porosity is above target: round_chunks(smp)
+            # chunks a round
             if st["k"] == 0:
                 if not dg.porosity(s) > target:
                     st["stage"] = "frictionless" if st["tan_phi"] == 0.0 else "check"
@@ -447,7 +463,7 @@ class Compaction:
                 s.law = dataclasses.replace(s.law, phi_c_deg=st["phi"])
             self._chunk(s, f"friction lowered to {st['phi']:.2f} deg")
             st["k"] += 1
-            if st["k"] >= smp["compaction"]["round_chunks"]:
+            if st["k"] >= round_chunks(smp):
                 self.stages.append(("lower friction", st["phi"], s.steps, dg.porosity(s)))
                 st["k"] = 0
         elif stage == "frictionless":
