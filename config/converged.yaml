@@ -42,7 +42,8 @@ sample:
   # 0.07 deg with its core at 34.2 kPa (refused). Nine chunks a round: the 10 quarter reached
   # it at 3.31 deg (the 3 D50 packings: 2.3-3.3), core 100.1 kPa, coordination 4.4-4.9, the
   # 6.8 quarters' soil (`rootsweep soil`; README, "Ratio 15"); below 10 three, as every
-  # committed packing
+  # committed packing. Not enough at 15: the 15 quarter so made reached it at 0.39 deg with its
+  # core looser still (0.42-0.44, half its grains rattlers within 0.5 D_root): the shells shield it
   compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
                core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000,
                long_rounds_from_ratio: 10.0, long_round_chunks: 9}
