@@ -44,9 +44,15 @@ sample:
   # 6.8 quarters' soil (`rootsweep soil`; README, "Ratio 15"); below 10 three, as every
   # committed packing. Not enough at 15: the 15 quarter so made reached it at 0.39 deg with its
   # core looser still (0.42-0.44, half its grains rattlers within 0.5 D_root): the shells shield it
+  # low_friction_growth_from_ratio 15: at 15 the packing grows at 3.31 deg (the friction the
+  # 3 D50 packings reached the porosity at) into a box at porosity + 0.005, no friction
+  # rounds: the 15 quarter so made (52,500 steps, 1,036 s) has the 6.8 packings' soil, 0.387-
+  # 0.409 within 4 D_root, coordination 4.6-4.9, rattlers 9-11 %, its core at 101.7 kPa
+  # without the servo (`rootsweep soil`; README, "Ratio 15")
   compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
                core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000,
-               long_rounds_from_ratio: 10.0, long_round_chunks: 9}
+               long_rounds_from_ratio: 10.0, long_round_chunks: 9,
+               low_friction_growth_from_ratio: 15.0}
   # the chamber study's refinement (scenes/refinement.py): R_ref = max(1 D_root, 5 D50), then
   # shells 1.5x coarser out to max(3 D50, 0.44 D_root) grains: 3 D50 up to D_root/D50 = 6.8
   # (every committed point), 6.6 D50 at 15, where the coarsest grains are then the same

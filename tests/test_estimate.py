@@ -80,6 +80,11 @@ def test_coarse_shells_take_the_measured_coarse_compaction_count():
     assert compaction_steps(cfg, 10) == GROWTH_COMPACTION_STEPS_COARSE  # 4.4 D50
     assert compaction_steps(cfg, 15) == GROWTH_COMPACTION_STEPS_COARSE
     assert GROWTH_COMPACTION_STEPS_COARSE > 3 * GROWTH_COMPACTION_STEPS
+    from rootsweep.estimate import GROWTH_COMPACTION_STEPS_LOW_FRICTION
+    cfg["sample"]["compaction"]["low_friction_growth_from_ratio"] = 15.0
+    assert compaction_steps(cfg, 15) == GROWTH_COMPACTION_STEPS_LOW_FRICTION  # no rounds
+    assert compaction_steps(cfg, 10) == GROWTH_COMPACTION_STEPS_COARSE
+    del cfg["sample"]["compaction"]["low_friction_growth_from_ratio"]
     del cfg["sample"]["refinement"]["max_scale_per_root"]
     assert compaction_steps(cfg, 15) == GROWTH_COMPACTION_STEPS
 

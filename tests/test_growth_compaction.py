@@ -269,3 +269,31 @@ def test_long_rounds_apply_from_their_ratio_to_refined_packings():
     assert round_chunks(smp) == 3
     smp["compaction"]["long_rounds_from_ratio"], smp["refinement"] = 1.0, None
     assert round_chunks(smp) == 3  # an unrefined packing keeps the default
+
+
+def test_low_friction_growth_from_its_ratio():
+    """compaction.low_friction_growth_from_ratio: a refined packing at or above it grows at
+    low_friction_growth_deg into a box at porosity + low_friction_growth_slack (the box's
+    volume holds the full-size grains at that porosity, the intruder's volume added); below
+    it, or unrefined, friction_start_deg and growth_slack."""
+    smp = _refined_slab(0.05, 0.01, low_friction_growth_from_ratio=3.0,
+                        low_friction_growth_deg=2.5, low_friction_growth_slack=0.007)
+    assert S.start_friction(smp) == 2.5 and S.growth_slack(smp) == 0.007
+    sides = S.growth_cloud(smp)[3]
+    usual = dict(smp, compaction=dict(smp["compaction"], low_friction_growth_from_ratio=None))
+    sides0 = S.growth_cloud(usual)[3]  # the same cloud in the growth_slack box
+    vi, p = S.intruder_volume(smp), smp["porosity"]
+    slack0 = smp["compaction"]["growth_slack"]
+    assert (np.prod(sides) - vi) / (np.prod(sides0) - vi) == pytest.approx(
+        (1 - p - slack0) / (1 - p - 0.007), rel=1e-12)
+    for off in ({"low_friction_growth_from_ratio": 3.5}, {"low_friction_growth_from_ratio": None}):
+        other = dict(smp, compaction=dict(smp["compaction"], **off))
+        assert S.start_friction(other) == smp["compaction"]["friction_start_deg"]
+        assert S.growth_slack(other) == smp["compaction"]["growth_slack"]
+    assert S.start_friction(dict(smp, refinement=None)) == smp["compaction"]["friction_start_deg"]
+    # the protocol runs at it: the growth and the first compaction at 2.5 deg
+    smp["porosity"] = 0.42
+    c = S.Compaction(smp)
+    c.run()
+    assert c.stages[0][0] == "radius growth" and c.stages[0][1] == 2.5
+    assert c.stages[1][0] == "compaction" and c.stages[1][1] == 2.5

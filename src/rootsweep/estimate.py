@@ -46,6 +46,9 @@ GROWTH_COMPACTION_STEPS = 45_000
 # are a collapse), so the estimate takes the largest measured, an upper bound
 GROWTH_COMPACTION_STEPS_COARSE = 181_000
 COARSE_SHELL_SCALE = 3.0  # shells coarser than this (of D50): GROWTH_COMPACTION_STEPS_COARSE
+# grown at a low friction (compaction.low_friction_growth_from_ratio): 52,500 steps measured
+# on the 15 quarter (6.6 D50 shells, 62,231 grains), no friction rounds
+GROWTH_COMPACTION_STEPS_LOW_FRICTION = 53_000
 
 
 def mean_grain_volume(d50, spread=0.3):
@@ -117,12 +120,16 @@ def compaction_steps(cfg, ratio=None):
     """Steps of one compaction: COMPACTION_STEPS for the wall servo; for radius growth
     (sample.compaction.method) GROWTH_COMPACTION_STEPS, or GROWTH_COMPACTION_STEPS_COARSE
     where the packing of this ratio has shells coarser than COARSE_SHELL_SCALE D50
-    (sample.refinement's largest scale, scenes.refinement.largest_scale)."""
+    (sample.refinement's largest scale, scenes.refinement.largest_scale), or
+    GROWTH_COMPACTION_STEPS_LOW_FRICTION from compaction.low_friction_growth_from_ratio."""
     smp = cfg["sample"]
     method = (smp.get("compaction") or {}).get("method", "walls")
     if method != "growth":
         return COMPACTION_STEPS
     ref = smp.get("refinement")
+    start = (smp.get("compaction") or {}).get("low_friction_growth_from_ratio")
+    if ratio and ref and start is not None and float(ratio) >= float(start):
+        return GROWTH_COMPACTION_STEPS_LOW_FRICTION
     if ratio and ref:
         from .scenes.refinement import largest_scale
         ref = dict({"max_scale": 4.0, "max_scale_per_root": 0.0}, **ref)

@@ -196,6 +196,36 @@ def loose_cloud(smp):
     return pos, rad, sides, intr
 
 
+def by_low_friction_growth(smp):
+    """Whether a refined packing grows at a low friction into a box near the target porosity
+    (compaction.low_friction_growth_from_ratio: D_root/D50 at or above it)."""
+    start = smp["compaction"].get("low_friction_growth_from_ratio")
+    it = smp.get("intruder") or {}
+    return bool(smp.get("refinement")) and start is not None and \
+        float(it.get("ratio", 0.0)) >= float(start)
+
+
+def start_friction(smp):
+    """The contact friction [deg] of the growth and the first compaction: compaction.
+    friction_start_deg, or low_friction_growth_deg for a low-friction growth. Measured on the
+    15 quarter (6.6 D50 shells): grown at 19 deg its shells shielded a loose core (0.42-0.44
+    near the axis, a third to a half of its grains rattlers, with 3 or 9 chunks a round);
+    grown at 3.31 deg (the friction the 3 D50 packings reach the porosity at) into a box at
+    porosity + 0.005 the soil near the axis is the 6.8 packings' (0.387-0.409, coordination
+    4.6-4.9, rattlers 9-11 %), its core at 101.7 kPa (README, "Ratio 15")."""
+    c = smp["compaction"]
+    return float(c["low_friction_growth_deg"] if by_low_friction_growth(smp)
+                 else c["friction_start_deg"])
+
+
+def growth_slack(smp):
+    """The growth box's porosity above the target: compaction.growth_slack, or
+    low_friction_growth_slack for a low-friction growth."""
+    c = smp["compaction"]
+    return float(c["low_friction_growth_slack"] if by_low_friction_growth(smp)
+                 else c["growth_slack"])
+
+
 def growth_cloud(smp):
     """The loose cloud of ``loose_cloud`` shrunk into the chamber for a compaction by radius
     growth: positions scaled along each axis onto a box of the chamber's shape whose volume
@@ -206,10 +236,9 @@ def growth_cloud(smp):
 
     Returns (positions, full radii, starting scale, box sides (3,), intruder or None)."""
     pos, rad, sides, intr = loose_cloud(smp)
-    c = smp["compaction"]
     solid = float(np.sum(4.0 / 3.0 * math.pi * rad ** 3))
     h, w = chamber_height(smp), box_width(smp)
-    v_box = solid / (1.0 - smp["porosity"] - c["growth_slack"])
+    v_box = solid / (1.0 - smp["porosity"] - growth_slack(smp))
     if smp.get("intruder"):
         v_box += intruder_volume(smp)
     k = (v_box / (w * w * h)) ** (1.0 / 3.0)  # the chamber's shape, this volume
@@ -219,7 +248,7 @@ def growth_cloud(smp):
     if scale0 >= 1.0:
         raise ConfigError(f"sample.compaction.method = 'growth': the loose cloud is already "
                           f"denser than the growth box (scale {scale0:.3f} >= 1); lower "
-                          f"sample.compaction.growth_slack = {c['growth_slack']} (allowed "
+                          f"sample.compaction.growth_slack = {growth_slack(smp)} (allowed "
                           f"(0, 0.2])")
     pos = pos * f
     if intr is not None:
@@ -348,7 +377,7 @@ class Compaction:
                 f"Raise compaction.max_steps or compaction.growth_rate.")
         if scale >= 1.0:
             s.set_time_step(s.time_step, s.safety)  # the step of the full-size grains
-            self.stages.append(("radius growth", c["friction_start_deg"], s.steps,
+            self.stages.append(("radius growth", start_friction(self.smp), s.steps,
                                 dg.porosity(s)))
             self._start_servo(s)
             st["stage"] = "compact"
@@ -512,7 +541,7 @@ class Compaction:
         else:
             pos, rad, sides, intr = loose_cloud(smp)
             full, scale = None, 1.0
-        phi = smp["compaction"]["friction_start_deg"]
+        phi = start_friction(smp)
         s = System(pos, rad, density=smp["density"], law=law_from(smp["contact"], phi),
                    walls=Walls.box(0.0, sides), damping=smp["damping"], safety=smp["safety"],
                    intruder=intr, time_step=smp["time_step"])
