@@ -121,6 +121,9 @@ def _compact(args):
           f"unbalanced {ds.attrs['unbalanced_force_ratio']:.4f}, coordination "
           f"{ds.attrs['coordination_number']:.3f}, {s.steps} steps, "
           f"{info['wall_seconds']:.1f} s ({attrs['compaction_method']}){core}{phi}")
+    if smp.get("intruder"):  # the soil it gives the tip, ring by ring (`rootsweep soil`)
+        from .analysis.soil_state import format_profile, packing_profile
+        print(format_profile(*packing_profile(ds)))
     return 0
 
 
