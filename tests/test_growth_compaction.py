@@ -291,6 +291,8 @@ def test_low_friction_growth_from_its_ratio():
         assert S.start_friction(other) == smp["compaction"]["friction_start_deg"]
         assert S.growth_slack(other) == smp["compaction"]["growth_slack"]
     assert S.start_friction(dict(smp, refinement=None)) == smp["compaction"]["friction_start_deg"]
+    walls = dict(smp, compaction=dict(smp["compaction"], method="walls"))
+    assert S.start_friction(walls) == smp["compaction"]["friction_start_deg"]  # growth only
     # the protocol runs at it: the growth and the first compaction at 2.5 deg
     smp["porosity"] = 0.42
     c = S.Compaction(smp)

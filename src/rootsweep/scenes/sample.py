@@ -199,10 +199,11 @@ def loose_cloud(smp):
 def by_low_friction_growth(smp):
     """Whether a refined packing grows at a low friction into a box near the target porosity
     (compaction.low_friction_growth_from_ratio: D_root/D50 at or above it)."""
-    start = smp["compaction"].get("low_friction_growth_from_ratio")
+    c = smp["compaction"]
+    start = c.get("low_friction_growth_from_ratio")
     it = smp.get("intruder") or {}
-    return bool(smp.get("refinement")) and start is not None and \
-        float(it.get("ratio", 0.0)) >= float(start)
+    return c.get("method", "walls") == "growth" and bool(smp.get("refinement")) and \
+        start is not None and float(it.get("ratio", 0.0)) >= float(start)
 
 
 def start_friction(smp):
@@ -465,10 +466,12 @@ class Compaction:
                     ub < 10 * smp["unbalanced_tol"]:
                 self.stages.append(("compaction", st["phi"], s.steps, dg.porosity(s)))
                 if dg.porosity(s) < target - smp["porosity_tol"]:
+                    key = "low_friction_growth_deg" if by_low_friction_growth(smp) \
+                        else "friction_start_deg"
                     raise ConfigError(
                         f"sample.porosity = {target}: compaction at the starting friction "
                         f"({st['phi']} deg) already gives porosity {dg.porosity(s):.4f}, "
-                        f"below the target. Raise sample.compaction.friction_start_deg "
+                        f"below the target. Raise sample.compaction.{key} "
                         f"(allowed [0, 90)).")
                 st["tan_phi"] = math.tan(math.radians(st["phi"]))
                 st["stage"], st["k"] = "lower", 0
