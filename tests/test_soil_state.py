@@ -97,6 +97,10 @@ def test_a_packings_soil_slab_and_rings_follow_its_intruder():
     assert rings == direct
     _, info = packing_profile(ds, depth_root=10.0, samples=20_000)
     assert info["z_lo"] == pytest.approx(BOX[4] + d_root)  # 1 D_root above the base
+    # a slab thinner than 1 D_root below the tip: all the soil below it
+    _, info = packing_profile(_packing(pos, rad, BOX, (0.0, 0.0), 0.004, 0.003),
+                              samples=20_000)
+    assert info["z_lo"] == BOX[4] and info["z_hi"] == 0.003
     plain = _packing(pos, rad, BOX, (0.0, 0.0), 0.0, tip)
     with pytest.raises(ValueError, match="no intruder"):
         packing_profile(plain)

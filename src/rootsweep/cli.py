@@ -123,7 +123,10 @@ def _compact(args):
           f"{info['wall_seconds']:.1f} s ({attrs['compaction_method']}){core}{phi}")
     if smp.get("intruder"):  # the soil it gives the tip, ring by ring (`rootsweep soil`)
         from .analysis.soil_state import format_profile, packing_profile
-        print(format_profile(*packing_profile(ds)))
+        try:  # a diagnostic: the packing is written and complete whatever it says
+            print(format_profile(*packing_profile(ds)))
+        except ValueError as e:
+            print(f"(no soil table: {e})")
     return 0
 
 

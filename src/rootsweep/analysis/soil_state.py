@@ -46,16 +46,18 @@ def contact_counts(pos, rad):
     return np.bincount(touching.ravel(), minlength=len(rad)).astype(np.int64)
 
 
-def ring_profile(pos, rad, box, axis_xy, edges, z_lo, z_hi, samples=200_000, seed=0):
+def ring_profile(pos, rad, box, axis_xy, edges, z_lo, z_hi, samples=200_000, seed=0,
+                 counts=None):
     """Rings between successive radii `edges` [m] about the vertical axis through axis_xy,
     over heights z_lo..z_hi, cut by the box (x-, x+, y-, y+, z-, z+). Contacts are counted over
-    all grains (a grain at the ring's edge keeps its neighbours outside it)."""
+    all grains (a grain at the ring's edge keeps its neighbours outside it); `counts`: those
+    of contact_counts(pos, rad) when the caller has them already."""
     pos = np.asarray(pos, dtype=float)
     rad = np.asarray(rad, dtype=float)
     edges = [float(e) for e in edges]
     if len(edges) < 2 or any(b <= a for a, b in zip(edges[:-1], edges[1:])) or edges[0] < 0:
         raise ValueError(f"ring_profile: edges must rise from >= 0, got {edges}")
-    z = contact_counts(pos, rad)
+    z = contact_counts(pos, rad) if counts is None else np.asarray(counts)
     rho = np.hypot(pos[:, 0] - axis_xy[0], pos[:, 1] - axis_xy[1])
     slab = (pos[:, 2] >= z_lo) & (pos[:, 2] < z_hi)
     rings = []
@@ -74,7 +76,8 @@ def packing_profile(ds, bands_root=(0.0, 0.5, 1.0, 2.0, 4.0, 8.0), depth_root=5.
                     samples=200_000):
     """ring_profile of a stored intruder packing (an xarray Dataset from store.read): rings
     in D_root about the intruder's axis, over the depth_root D_root of soil below its tip
-    (less where the base is nearer, keeping 1 D_root above it). Returns (rings, info)."""
+    (less where the base is nearer, keeping 1 D_root above it; all the soil below the tip
+    where that leaves none). Returns (rings, info)."""
     from ..dem.intruder import I_AX, I_AY, I_R, I_ZTIP
     intr = np.asarray(ds["intruder"].values, dtype=float)
     box = np.asarray(ds["wall_position"].values, dtype=float)
@@ -85,12 +88,16 @@ def packing_profile(ds, bands_root=(0.0, 0.5, 1.0, 2.0, 4.0, 8.0), depth_root=5.
     rad = np.asarray(ds["radius"].values, dtype=float)
     tip = float(intr[I_ZTIP])
     z_lo = max(box[4] + d_root, tip - depth_root * d_root)
+    if z_lo >= tip:  # a slab thinner than 1 D_root below the tip: all of it
+        z_lo = float(box[4])
+    if z_lo >= tip:
+        raise ValueError("packing_profile: the intruder's tip is at or below the base")
     reach = np.hypot(max(box[1] - intr[I_AX], intr[I_AX] - box[0]),
                      max(box[3] - intr[I_AY], intr[I_AY] - box[2]))
     edges = [e * d_root for e in bands_root if e * d_root <= reach]
-    rings = ring_profile(pos, rad, box, (intr[I_AX], intr[I_AY]), edges, z_lo, tip,
-                         samples=samples)
     z = contact_counts(pos, rad)
+    rings = ring_profile(pos, rad, box, (intr[I_AX], intr[I_AY]), edges, z_lo, tip,
+                         samples=samples, counts=z)
     info = dict(grains=len(rad), d_root=d_root, z_lo=z_lo, z_hi=tip,
                 coordination=float(z.mean()), rattlers=float(np.mean(z == 0)),
                 box_porosity=float(ds.attrs.get("porosity", float("nan"))))
