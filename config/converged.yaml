@@ -71,9 +71,12 @@ chamber:
   # full chamber at 2.6, 4.5 and 6.8 (test_ratios: each point runs a quarter growth run per packing seed too):
   # -26 %, -19 %, -3 % (4.5 and 6.8 with the 5 D_root travel; the flat planes loosen the
   # soil along the axis), outside the seed spread below 6.8; at 6.8 over three packings each
-  # -1.1 +/- 2.2 %, inside it. No sweep point runs in a quarter yet (from_ratio null) until
-  # it is measured above 6.8 (README, "The converged profile")
-  quarter: {from_ratio: null, test_ratios: [2.6, 4.5, 6.8]}
+  # -1.1 +/- 2.2 %, inside it. from_ratio 15: ratio 15 runs in a quarter (62,231 grains
+  # against 198,000; 2.1 core-hours against 7.4), the only point that does: above 6.8 the
+  # quarter is checked at 10 (15.11 +/- 0.10 MPa, steady; docs/reproduction/check10/, its
+  # full chamber's twin in progress), so the number at 15 rests on the agreement at 6.8
+  # (README, "The converged profile", "Ratio 15 in a quarter")
+  quarter: {from_ratio: 15.0, test_ratios: [2.6, 4.5, 6.8]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
   # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,

@@ -243,3 +243,22 @@ def test_layout_check_sees_a_covered_point_and_overlapping_labels():
     ax2.text(1.0, 1.7, "2.0")
     fig2.legend(loc="outside lower center")
     assert layout_problems(fig2) == []
+
+
+def test_fig6_rings_an_entry_run_in_a_quarter_chamber(tmp_path):
+    """The sweep records each entry's simulated part of the chamber (sample.sector), and Fig. 6
+    rings the entries that rest on quarter-chamber runs (a lever, not the full chamber): the
+    quarter run at 15 is ringed on both panels, the full-chamber entries are not."""
+    runs = [write_run(tmp_path / "g1.h5", "growth", 0.1, 0.13),
+            write_run(tmp_path / "g2.h5", "growth", 6.8, 9.0),
+            write_run(tmp_path / "g3.h5", "growth", 15.0, 40.0, sector="quarter")]
+    summary.analyse(runs, None, None, tmp_path / "sweep.h5")
+    import xarray as xr
+    with xr.open_dataset(tmp_path / "sweep.h5", engine="h5netcdf") as ds:
+        assert ds["sector_fraction"].sel(mode="growth").values.tolist() == [1.0, 1.0, 0.25]
+        assert ds["run_sector_fraction"].values.tolist() == [1.0, 1.0, 0.25]
+    assert _is_png_and_pdf(*plots.fig6_force_pressure(tmp_path / "sweep.h5",
+                                                      tmp_path / "fig6_force_pressure.png"))
+    for ax in LAST["figure"].axes[:2]:
+        ringed = [ln for ln in ax.get_lines() if "quarter chamber" in str(ln.get_label())]
+        assert len(ringed) == 1 and ringed[0].get_xdata().tolist() == [15.0]

@@ -11,7 +11,8 @@ the speed-against-error tables use:
     window_D_root, window_D50,
     steady_start_depth, steady_mean_pressure, steady_sem_pressure, steady_mean_force,
     steady_sem_force, mean_tip_contact_force (grain-tip normal force over the window),
-    max_overlap (largest over the run), travel (final depth), and for push runs
+    max_overlap (largest over the run), travel (final depth), sector_fraction (the
+    simulated part of the chamber: 1 full, 0.25 a quarter), and for push runs
     shaft_force_gradient / _se: the slope of the shaft force against depth [N/m] (least
     squares through batch means, ``trend_test``): the shaft term of a pushed intruder grows
     with its embedded length, so its pressure has no plateau where that term dominates;
@@ -75,8 +76,9 @@ def run_result(path, rule=None):
         and shaft is not None else dict(slope=math.nan, slope_se=math.nan)
     # a quarter chamber's shaft is a quarter of the body's (the pressure already divides by
     # the quarter's area): the gradient of the whole shaft
-    whole = 1.0 / sector_fraction(attrs.get("sector", "full"))
-    attrs.update(shaft_force_gradient=g["slope"] * whole,
+    fraction = sector_fraction(attrs.get("sector", "full"))
+    whole = 1.0 / fraction
+    attrs.update(sector_fraction=fraction, shaft_force_gradient=g["slope"] * whole,
                  shaft_force_gradient_se=g["slope_se"] * whole)
     # a push run's total climbs with its shaft: is its tip steady on its own?
     t = steady_test(depth, tip_p, d_root, d50, rule) if attrs["mode"] == "push" \

@@ -65,6 +65,9 @@ QUANTITIES = {
     "shaft_force_gradient_se": ("N m-1", "standard error of the shaft force gradient", None,
                                 "shaft_force_gradient_se"),
     "max_overlap": ("1", "largest grain overlap / R over the run", None, "max_overlap"),
+    "sector_fraction": ("1", "simulated part of the chamber (sample.sector: 1 the full "
+                        "chamber, 0.25 a quarter; on (ratio, mode) the mean over the entry's "
+                        "runs)", "sector_fraction", "run_sector_fraction"),
     "tip_steady": ("1", "push: 1 where the tip pressure alone passes the steady test, else 0 "
                    "(NaN for growth)", None, "tip_steady"),
     "tip_trend": ("1", "push: trend of the tip pressure alone across its window", None,

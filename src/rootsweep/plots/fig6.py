@@ -1,6 +1,7 @@
 """Fig. 6: (a) mean penetration force and (b) mean pressure vs D_root/D50 on log axes.
 
-(a) growth (and push where run) with SEM error bars; per regime, the log-log regression line
+(a) growth (and push where run) with SEM error bars, an entry run in a quarter chamber
+ringed; per regime, the log-log regression line
 of eq. (5) with its 95 % confidence band (from the fit stored in the sweep file).
 (b) pressures, and pile theory q = a Nq_max(phi) (eq. 6) as horizontal lines at phi = 40 deg
 (the paper's 17.75 MPa, and ours from the N*_q table) and at our triaxial friction angle.
@@ -50,7 +51,20 @@ def _points(ax, ds, var, scale):
             ax.errorbar(ds["ratio"].values[ok], y[ok], yerr=np.nan_to_num(e[ok]),
                         fmt=MARKERS[mode], color=COLOURS[mode], capsize=2, ms=5, label=mode)
             drawn = True
+            _quarter(ax, ds, mode, y, ok)
     return drawn
+
+
+def _quarter(ax, ds, mode, y, ok):
+    """Entries resting on quarter-chamber runs (sample.sector = quarter: a lever measured
+    against the full chamber, not the full chamber itself), ringed and named."""
+    if "sector_fraction" not in ds:
+        return
+    frac = ds["sector_fraction"].sel(mode=mode).values
+    k = ok & np.isfinite(frac) & (frac < 1.0)
+    if k.any():
+        ax.plot(ds["ratio"].values[k], y[k], "s", mfc="none", color="0.3", ms=11, mew=1.0,
+                label=f"{mode} in a quarter chamber (sample.sector)")
 
 
 def fig6_force_pressure(sweep_path, out):
