@@ -245,10 +245,11 @@ def test_layout_check_sees_a_covered_point_and_overlapping_labels():
     assert layout_problems(fig2) == []
 
 
-def test_fig6_rings_an_entry_run_in_a_quarter_chamber(tmp_path):
-    """The sweep records each entry's simulated part of the chamber (sample.sector), and Fig. 6
-    rings the entries that rest on quarter-chamber runs (a lever, not the full chamber): the
-    quarter run at 15 is ringed on both panels, the full-chamber entries are not."""
+def test_fig6_and_the_report_name_an_entry_run_in_a_quarter_chamber(tmp_path):
+    """The sweep records each entry's simulated part of the chamber (sample.sector); Fig. 6
+    rings the entries that rest on quarter-chamber runs (a lever, not the full chamber) and
+    the report names them: the quarter run at 15 is ringed on both panels and labelled in
+    the headline and sweep tables, the full-chamber entries are not."""
     runs = [write_run(tmp_path / "g1.h5", "growth", 0.1, 0.13),
             write_run(tmp_path / "g2.h5", "growth", 6.8, 9.0),
             write_run(tmp_path / "g3.h5", "growth", 15.0, 40.0, sector="quarter")]
@@ -262,3 +263,7 @@ def test_fig6_rings_an_entry_run_in_a_quarter_chamber(tmp_path):
     for ax in LAST["figure"].axes[:2]:
         ringed = [ln for ln in ax.get_lines() if "quarter chamber" in str(ln.get_label())]
         assert len(ringed) == 1 and ringed[0].get_xdata().tolist() == [15.0]
+    # the report names it too: the headline row and the sweep table's entry
+    md = Path(write_report(tmp_path / "sweep.h5", tmp_path, tmp_path / "report.md")).read_text()
+    assert "growth pressure at the largest ratio (15, quarter chamber)" in md
+    assert "| 15 | growth (quarter) |" in md and "| 6.8 | growth |" in md

@@ -111,7 +111,8 @@ def headline_rows(attrs):
                 f"{_fmt(a.get('pile_pressure_table_max', math.nan) / 1e6)} MPa")
     else:
         qtxt = f"q({_fmt(phi, 3)}°) = {_fmt(qphi / 1e6)} MPa"
-    rows.append((f"growth pressure at the largest ratio ({_fmt(r)}) vs pile theory at our φ "
+    quarter = ", quarter chamber" if a.get("largest_ratio_sector_fraction", 1.0) < 1.0 else ""
+    rows.append((f"growth pressure at the largest ratio ({_fmt(r)}{quarter}) vs pile theory at our φ "
                  f"(peak, {_triaxial_basis(a, '')})",
                  "triangles tend to the 17.75 MPa line",
                  f"{_fmt(pl / 1e6)} ± {_fmt(a.get('largest_ratio_sem_pressure', math.nan) / 1e6)}"
@@ -243,7 +244,8 @@ def sweep_rows(ds):
             f = float(sub["mean_force"])
             if not math.isfinite(f):
                 continue
-            rows.append((f"{r:g}", str(mode),
+            frac = float(sub["sector_fraction"]) if "sector_fraction" in sub else 1.0
+            rows.append((f"{r:g}", f"{mode} (quarter)" if frac < 1.0 else str(mode),
                          f"{int(sub['n_steady'])} / {int(sub['n_runs'])}"
                          if "n_steady" in sub else "1 / 1",
                          f"{f:.4g} ± {float(sub['sem_force']):.2g}",

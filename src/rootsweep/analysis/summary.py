@@ -286,10 +286,11 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         k = int(np.flatnonzero(ok)[-1])
         attrs.update(largest_ratio=float(ds["ratio"].values[k]),
                      largest_ratio_mean_pressure=float(g["mean_pressure"].values[k]),
-                     largest_ratio_sem_pressure=float(g["sem_pressure"].values[k]))
+                     largest_ratio_sem_pressure=float(g["sem_pressure"].values[k]),
+                     largest_ratio_sector_fraction=float(g["sector_fraction"].values[k]))
     else:
         attrs.update(largest_ratio=math.nan, largest_ratio_mean_pressure=math.nan,
-                     largest_ratio_sem_pressure=math.nan)
+                     largest_ratio_sem_pressure=math.nan, largest_ratio_sector_fraction=math.nan)
 
     for r in reduction_ratios:
         pc, se = reduction_at(ds, r)
