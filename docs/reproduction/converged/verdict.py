@@ -1,0 +1,30 @@
+"""Each run file's steady verdict under config/converged.yaml's rule, with its 0.5 D_root
+bins of pressure from 1 D_root on (to read beside its curve, curve.py):
+
+    python docs/reproduction/converged/verdict.py run1.h5 [run2.h5 ...]
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from rootsweep.analysis.runs import run_result
+from rootsweep.analysis.steady_state import SteadyRule
+
+CONFIG = Path(__file__).resolve().parents[3] / "config" / "converged.yaml"
+rule = SteadyRule(**yaml.safe_load(CONFIG.read_text())["steady"])
+for path in sys.argv[1:]:
+    r = run_result(path, rule)
+    d = r["D_root"]
+    print(f"{Path(path).name}: steady {r['steady']} {r['steady_reason']}; "
+          f"{r['steady_mean_pressure'] / 1e6:.3f} +/- {r['steady_sem_pressure'] / 1e6:.3f} MPa, "
+          f"trend {100 * r['steady_trend']:+.1f} +/- {100 * r['steady_trend_ci']:.1f} %, "
+          f"window from {r['steady_start_depth'] / d:.2f} D_root, travel "
+          f"{r['travel_D_root']:.2f} D_root, largest overlap {r['max_overlap']:.2f} R, "
+          f"{r['steps']} steps, {r['wall_seconds']:.0f} s")
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        x, y = ds["depth"].values / d, ds["pressure"].values / 1e6
+    bins = [f"{y[(x >= a) & (x < a + 0.5)].mean():.2f}" for a in np.arange(1.0, x[-1], 0.5)]
+    print("  0.5 D_root bins from 1 D_root [MPa]:", ", ".join(bins))
