@@ -25,10 +25,11 @@ sample:
   # were crushed at the loose growth rate (overlap 0.5 R at step 3,756): there the growth
   # slows once any shell touches (scenes/sample.py growth_coordination); below 15 the mean,
   # as every committed packing was made.
-  # core_servo_from_ratio 15: the 15 packing so made left its refined core at 68.9 kPa of 100
-  # (refused); from 15 on the compaction ends with the core servo, the core's radii scaled by
+  # core_servo_from_ratio 10: the 15 packing so made left its refined core at 68.9 kPa of 100
+  # (refused); from 10 on the compaction ends with the core servo, the core's radii scaled by
   # one factor (a fraction of a percent) until the core carries the pressure
-  # (scenes/sample.py Compaction._core_servo); below 15 none, as every committed packing
+  # (scenes/sample.py Compaction._core_servo; the 10 full chamber: x 1.000136, core 100.5 kPa);
+  # below 10 none, as every committed packing
   # checkpoint_every 20,000: the 15 compaction runs about 35 steps a second (198,000 grains)
   # core_servo_step 1e-3, core_servo_max 0.03: the 15 quarter's core was loose (28 kPa after
   # 0.33 % of the first law, 180,650 steps); from that checkpoint the chord-and-halving servo
@@ -49,7 +50,7 @@ sample:
   # rounds: the 15 quarter so made (52,500 steps, 1,036 s) has the 6.8 packings' soil, 0.387-
   # 0.409 within 4 D_root, coordination 4.6-4.9, rattlers 9-11 %, its core at 101.7 kPa
   # without the servo (`rootsweep soil`; README, "Ratio 15")
-  compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 15.0,
+  compaction: {method: growth, growth_shells_from_ratio: 15.0, core_servo_from_ratio: 10.0,
                core_servo_step: 1.0e-3, core_servo_max: 0.03, checkpoint_every: 20000,
                long_rounds_from_ratio: 10.0, long_round_chunks: 9,
                low_friction_growth_from_ratio: 15.0}
@@ -72,11 +73,13 @@ chamber:
   # -26 %, -19 %, -3 % (4.5 and 6.8 with the 5 D_root travel; the flat planes loosen the
   # soil along the axis), outside the seed spread below 6.8; at 6.8 over three packings each
   # -1.1 +/- 2.2 %, inside it. from_ratio 15: ratio 15 runs in a quarter (62,231 grains
-  # against 198,000; 2.1 core-hours against 7.4), the only point that does: above 6.8 the
-  # quarter is checked at 10 (15.11 +/- 0.10 MPa, steady; docs/reproduction/check10/, its
-  # full chamber's twin in progress), so the number at 15 rests on the agreement at 6.8
-  # (README, "The converged profile", "Ratio 15 in a quarter")
-  quarter: {from_ratio: 15.0, test_ratios: [2.6, 4.5, 6.8]}
+  # against 198,000; 2.1 core-hours against 7.4), the only point that does. Above 6.8 the
+  # quarter is checked at 10 (test_ratios 10): quarter 15.11 +/- 0.10 MPa against the full
+  # chamber's 14.26 +/- 0.03, +6.0 % (one packing each, both steady;
+  # docs/reproduction/check10/): the quarter's error is -26, -19, -1.1, +6.0 % at 2.6, 4.5,
+  # 6.8, 10, so the number at 15 carries a quarter's error of +6 % or more (README, "The
+  # converged profile", "Ratio 10 in the full chamber")
+  quarter: {from_ratio: 15.0, test_ratios: [2.6, 4.5, 6.8, 10.0]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
   # the converged widths within 3 % (0.1, 136 D50) and 12 % (6.8, 20 D_root) of rigid walls,
@@ -106,7 +109,7 @@ penetration:
 sweep:
   # 0.5, 1.5 and 4.5 beside the issue's list: four points below 1 (three leave the slope one
   # degree of freedom: +/- 3.6 measured) and four above (1 itself belongs to neither regime)
-  ratios: [0.03, 0.1, 0.3, 0.5, 1.0, 1.5, 2.6, 4.5, 6.8, 15.0]
+  ratios: [0.03, 0.1, 0.3, 0.5, 1.0, 1.5, 2.6, 4.5, 6.8, 10.0, 15.0]
   push_ratios: [0.1, 6.8]
   seeds: [0, 1, 2]
   # seed_ratios 6.8: three packings at 6.8 too (growth and push), so that the pressure and the
