@@ -75,10 +75,11 @@ chamber:
   # -1.1 +/- 2.2 %, inside it. from_ratio 15: ratio 15 runs in a quarter (62,231 grains
   # against 198,000; 2.1 core-hours against 7.4), the only point that does. Above 6.8 the
   # quarter is checked at 10 (test_ratios 10): quarter 15.11 +/- 0.10 MPa against the full
-  # chamber's 14.26 +/- 0.03, +6.0 % (one packing each, both steady;
-  # docs/reproduction/check10/): the quarter's error is -26, -19, -1.1, +6.0 % at 2.6, 4.5,
-  # 6.8, 10, so the number at 15 carries a quarter's error of +6 % or more (README, "The
-  # converged profile", "Ratio 10 in the full chamber")
+  # chamber's 14.26 +/- 0.03, +6.0 % (one packing each, both steady; a second quarter
+  # packing +9.1 %, the two +7.6 +/- 1.6 %; docs/reproduction/check10/): the quarter's
+  # error is -26, -19, -1.1, +6.0 % at 2.6, 4.5, 6.8, 10, so the number at 15 carries a
+  # quarter's error of +6 % or more (README, "The converged profile", "Ratio 10 in the full
+  # chamber")
   quarter: {from_ratio: 15.0, test_ratios: [2.6, 4.5, 6.8, 10.0]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
