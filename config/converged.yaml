@@ -148,6 +148,9 @@ analysis:
   # stored_report's twin pairs: rigid-wall runs (penetration.walls: fixed) on the packings of
   # stored runs, each compared with its side-wall twin record by record (analysis/bracket.py)
   stored_bracket: docs/reproduction/converged/bracket
+  # stored_report's width series: the profile's slab at 6.8 with its far field capped at
+  # 6 D50, 20 and 40 D_root, side walls (analysis/width.py; docs/reproduction/widths/)
+  stored_widths: docs/reproduction/widths
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

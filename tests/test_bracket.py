@@ -136,22 +136,23 @@ def test_confinement_gives_the_stress_exponent(tmp_path):
     assert "| 100 / 200 | 0.50 | 100 / 200 |" in md
 
 
-def test_stored_bracket_folder_must_exist(tmp_path):
-    """analysis.stored_bracket names a folder: its .h5 files sorted, none without the key,
-    a missing folder an error naming the key (before any compute)."""
+@pytest.mark.parametrize("key", ["stored_bracket", "stored_widths"])
+def test_stored_folder_must_exist(tmp_path, key):
+    """analysis.stored_bracket / stored_widths name a folder: its .h5 files sorted, none
+    without the key, a missing folder an error naming the key (before any compute)."""
     import yaml
     from snakemake.utils import update_config
     from rootsweep.plan import SweepPlan
     root = Path(__file__).resolve().parents[1]
     cfg = yaml.safe_load(open(root / "config" / "config.yaml"))
     update_config(cfg, yaml.safe_load(open(root / "config" / "smoke.yaml")))
-    assert SweepPlan(cfg).stored_bracket() == []
-    folder = tmp_path / "bracket"
+    assert getattr(SweepPlan(cfg), key)() == []
+    folder = tmp_path / "stored"
     folder.mkdir()
     for name in ("b.h5", "a.h5", "notes.md"):
         (folder / name).write_text("")
-    cfg["analysis"]["stored_bracket"] = str(folder)
-    assert [p.rsplit("/", 1)[-1] for p in SweepPlan(cfg).stored_bracket()] == ["a.h5", "b.h5"]
-    cfg["analysis"]["stored_bracket"] = str(tmp_path / "nowhere")
-    with pytest.raises(ValueError, match="analysis.stored_bracket"):
-        SweepPlan(cfg).stored_bracket()
+    cfg["analysis"][key] = str(folder)
+    assert [p.rsplit("/", 1)[-1] for p in getattr(SweepPlan(cfg), key)()] == ["a.h5", "b.h5"]
+    cfg["analysis"][key] = str(tmp_path / "nowhere")
+    with pytest.raises(ValueError, match=f"analysis.{key}"):
+        getattr(SweepPlan(cfg), key)()

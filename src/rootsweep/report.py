@@ -20,6 +20,7 @@ import numpy as np
 from . import store
 from .analysis import paper
 from .analysis.bracket import bracket_markdown
+from .analysis.width import width_markdown
 from .plots import FIGURE_NAMES
 
 FIGURE_CAPTIONS = {
@@ -462,6 +463,17 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "`analysis/bracket.py`); converged where both are steady and the difference "
                   f"with its 95 % interval lies within {float(a.get('bracket_tol', 0.1)):.0%}.",
                   "", btable.rstrip("\n")]
+    wtable = width_markdown(ds)
+    if wtable:
+        parts += ["", "## Wider chambers: successive sizes", "",
+                  "One scene (mode, ratio, boundary type, slab, refinement) at two or more "
+                  "chamber widths, each width over its packings (`analysis/width.py`). A "
+                  "width's sigma is the packing-to-packing spread (the pooled sample SD over "
+                  "the widths with two or more packings, over sqrt(n)), not one run's SEM. "
+                  "Converged where two successive widths, every packing steady, lie within "
+                  f"{float(a.get('width_tol', 0.05)):.0%} of the wider one with the 95 % "
+                  "interval included (the chamber study's successive-size rule).", "",
+                  wtable.rstrip("\n")]
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")
     missing = []

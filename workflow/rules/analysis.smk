@@ -126,6 +126,8 @@ rule stored_report:
         packing=config["analysis"].get("stored_packing", []),
         # the other boundary type on the same packings (analysis/bracket.py), committed
         bracket=stored_bracket(),
+        # one scene at several chamber widths (analysis/width.py), committed
+        widths=stored_widths(),
     output:
         sweep="results/stored/sweep.h5",
         figures=directory("results/stored/figures"),

@@ -6,7 +6,8 @@ Expects: input.runs (the stored run files), input.bench (their benchmark TSVs),
 input.chamber_study (stored chamber-study analyses), input.triaxial (a stored periodic
 triaxial test whose peak angle the pile line uses; optional), input.packing (a stored plain
 packing for Fig. 7 and <F_tip>/<F_particles>; optional), input.bracket (stored runs of the
-other boundary type on the same packings; optional), output.sweep, output.figures (a
+other boundary type on the same packings; optional), input.widths (stored runs of one scene at
+several chamber widths; optional), output.sweep, output.figures (a
 folder), output.report, params (reduction_ratios, force_ratios, steady, fig8_ratios), log[0].
 """
 from pathlib import Path
@@ -29,7 +30,8 @@ with logged(sm) as log:
                  steady=dict(sm.params.steady or {}),
                  triaxial_path=(as_list(named(sm.input, "triaxial")) or [None])[0],
                  chamber_study=as_list(named(sm.input, "chamber_study")),
-                 bracket=as_list(named(sm.input, "bracket")))
+                 bracket=as_list(named(sm.input, "bracket")),
+                 widths=as_list(named(sm.input, "widths")))
     folder = Path(sm.output.figures)
     folder.mkdir(parents=True, exist_ok=True)
     names = plots.FIGURE_NAMES

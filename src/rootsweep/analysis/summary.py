@@ -28,6 +28,7 @@ from .. import store
 from . import contact_forces as cf
 from . import paper, pile_theory, regression
 from .bracket import bracket_dataset
+from .width import width_dataset
 from .steady_state import SteadyRule
 from .runs import window_mean
 from .sweep import collect, collect_sensitivity, ensemble, read_run_attrs, unique_paths
@@ -207,7 +208,7 @@ def replace_chamber_study(sweep_path, chamber_paths, out):
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
-            steady=None, triaxial_walls_path=None, chamber_study=(), bracket=()):
+            steady=None, triaxial_walls_path=None, chamber_study=(), bracket=(), widths=()):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
@@ -223,6 +224,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     (Fig. 5a draws the first, later ones under chamber<k>_; attrs <prefix>converged_width_<mode>).
     bracket: run files of the other boundary type on the same packings as run files in
     run_paths (analysis/bracket.py), compared pair by pair as bracket_* on dim bracket.
+    widths: run files of one scene at two or more chamber widths (analysis/width.py), the
+    successive-size verdict as width_run_*, width_size_*, width_check_*.
     Returns the Dataset (its names: docs/architecture.md, "The result store").
     """
     t0 = time.perf_counter()
@@ -364,6 +367,10 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         bds = bracket_dataset(list(bracket), list(run_paths), rule)
         attrs.update(bds.attrs)
         ds = xr.merge([ds, bds], combine_attrs="override")
+    if widths:
+        wds = width_dataset(list(widths), rule)
+        attrs.update(wds.attrs)
+        ds = xr.merge([ds, wds], combine_attrs="override")
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),
@@ -374,7 +381,8 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                               sensitivity_chamber=[str(x) for x in sensitivity_chamber],
                               sensitivity_velocity=[str(x) for x in sensitivity_velocity],
                               chamber_study=[str(x) for x in chamber_study],
-                              bracket=[str(x) for x in bracket]))
+                              bracket=[str(x) for x in bracket],
+                              widths=[str(x) for x in widths]))
     run_files = ds.attrs.get("run_files", "{}")
     rates = {}  # every run file -> [particle-steps/s, wall seconds, particles] (report)
     for path in unique_paths(list(run_paths) + list(sensitivity_chamber)

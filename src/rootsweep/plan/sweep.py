@@ -215,6 +215,18 @@ class SweepPlan:
                              "run files with the other boundary type; leave the key out for none)")
         return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
 
+    def stored_widths(self):
+        """Committed runs of one scene at several chamber widths (analysis.stored_widths: a
+        folder of run files, analysis/width.py); [] without."""
+        folder = (self.config.get("analysis") or {}).get("stored_widths")
+        if not folder:
+            return []
+        if not os.path.isdir(folder):
+            raise ValueError(f"analysis.stored_widths: {folder!r} is not a folder (a folder of "
+                             "run files of one scene at several chamber widths; leave the key "
+                             "out for none)")
+        return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
+
     def is_stored(self, path):
         return bool(self.stored_runs) and \
             os.path.dirname(os.path.normpath(path)) == os.path.normpath(self.stored_runs)

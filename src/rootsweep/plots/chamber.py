@@ -165,6 +165,52 @@ def draw_bracket(ax, sweep, ratio, mode="growth"):
     return len(sel)
 
 
+def draw_widths(ax, sweep, ratio, mode="growth"):
+    """The stored width series at one ratio (analysis/width.py; sweep width_*): per width the
+    mean over its steady packings, bars 2 sigma (the packing spread); the narrower width of
+    a converged successive pair marked. Returns the number of widths drawn."""
+    if "width_size_width_D_root" not in sweep:
+        return 0
+    n = sweep.sizes["width_size"]
+    sel = [i for i in range(n) if str(sweep["width_size_mode"].values[i]) == mode
+           and float(sweep["width_size_ratio"].values[i]) == float(ratio)]
+    drawn = 0
+    for g in sorted({int(sweep["width_size_group"].values[i]) for i in sel}):
+        mine = [i for i in sel if int(sweep["width_size_group"].values[i]) == g]
+        walls = str(sweep["width_size_walls"].values[mine[0]])
+        style = WALL_STYLE.get(walls, WALL_STYLE["lateral_servo"])
+        far = float(sweep["width_size_far_field_D50"].values[mine[0]])
+        w = sweep["width_size_width_D_root"].values[mine].astype(float)
+        p = sweep["width_size_pressure"].values[mine].astype(float) / 1e6
+        e = 2 * sweep["width_size_sigma"].values[mine].astype(float) / 1e6
+        k = sweep["width_size_steady_packings"].values[mine].astype(int)
+        ok = np.isfinite(p)
+        if not ok.any():
+            continue
+        short = style["label"].split(" (")[0].replace(" at the pressure", "")
+        ax.errorbar(w[ok], p[ok], yerr=e[ok], fmt=style["marker"], ls="-", color="0.45",
+                    mfc="white", ms=6, capsize=3, lw=0.8,
+                    label=f"{short}, steady: the profile's slab, far field {far:g} $D_{{50}}$, "
+                          f"{'/'.join(str(x) for x in k[ok])} packings")
+        drawn += int(ok.sum())
+        if "width_check_group" in sweep:
+            for j in range(sweep.sizes["width_check"]):
+                if int(sweep["width_check_group"].values[j]) == g and \
+                        bool(sweep["width_check_converged"].values[j]):
+                    wc = float(sweep["width_check_width"].values[j])
+                    ax.axvline(wc, color="0.3", lw=0.8, ls="--")
+                    ax.text(wc, 0.90, f"converged: {wc:g} $D_{{root}}$ (successive sizes) ",
+                            transform=ax.get_xaxis_transform(), va="top", ha="right",
+                            fontsize=8)
+                    break
+    if drawn and ax.get_xscale() == "log":
+        # the study's widths and the series' on the axis
+        ticks = {float(t) for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]}
+        _plain_ticks(ax, sorted(ticks | {float(x) for x in
+                                         sweep["width_size_width_D_root"].values[sel]}))
+    return drawn
+
+
 def fig_chamber(ds, out):
     """(a) growth and (b) push pressure against the chamber width, both boundary types:
     filled where steady (steady mean, 2 SEM bars), hollow where not (the mean over the

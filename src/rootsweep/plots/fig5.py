@@ -16,11 +16,12 @@ def _chamber_panel(ax, ds, cds, tag="a", own=True):
     """A chamber study's panel (plots/chamber.draw_series, growth): (a) the first study with
     the profile's own sensitivity runs beside it as pressure (own), the paper's choice marked
     (20 D_root, or 136 D50 for a study in D50)."""
-    from .chamber import draw_bracket, draw_series
+    from .chamber import draw_bracket, draw_series, draw_widths
     draw_series(ax, cds, "growth")
     in_d50 = cds.attrs.get("unit", "root") == "d50"
     if own and not in_d50:
         draw_bracket(ax, ds, float(cds.attrs.get("ratio", np.nan)))
+        draw_widths(ax, ds, float(cds.attrs.get("ratio", np.nan)))
     name = "sens_chamber_mean_force"
     if own and not in_d50 and name in ds and np.isfinite(ds[name].values).any():
         ratio = float(ds.attrs.get("sens_chamber_ratio", cds.attrs.get("ratio", np.nan)))

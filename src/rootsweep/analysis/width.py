@@ -1,0 +1,223 @@
+"""Wider chambers of one scene (``analysis.stored_widths``): does the width still change the
+answer?
+
+A folder of run files of one scene (mode, ratio, boundary type, slab, refinement, velocity,
+representation, time step, sector) at two or more chamber widths, each width over one or
+more packings (seeds). Runs are grouped by that scene (``width_scene``): another far field
+or slab is another group, never averaged in.
+
+Per width: the mean of the packings' steady means. Its sigma is the packing-to-packing
+spread, not a run's SEM (one run's blocking SEM, a fraction of a percent, says nothing about
+another packing of the same width): the pooled sample SD over every width of the group with
+two or more steady packings, divided by sqrt(n); where no width has two, the runs' SEM and
+the verdict says so (``sigma_from``).
+
+Verdict (the chamber study's successive-size rule, issue 12): two successive widths of one
+boundary type, every packing at both steady, within ``tol`` (5 %) of the wider one with the
+95 % interval included: |p_w - p_w2| / p_w2 + 1.96 sigma_d <= tol. The converged width is the
+narrower one of the first such pair.
+
+Beside the steady means each run's mean over the group's common depth window (from the
+latest steady start to the shortest travel): the same depths for every width, so a start-up
+transient that one run's window reaches into shows as a difference between the two means.
+"""
+
+import json
+import math
+
+import numpy as np
+import xarray as xr
+
+from .. import store
+from ..scenes.refinement import largest_scale
+from .bracket import WALLS
+from .chamber import Z95
+from .runs import run_result, window_mean
+from .steady_state import SteadyRule
+
+# what makes runs of different widths the same scene (run attributes)
+SCENE_KEYS = ("mode", "ratio", "walls", "H_chamber", "velocity", "representation", "safety",
+              "time_step", "sector", "max_travel")
+
+
+def _config(path):
+    with xr.open_dataset(path, engine=store.ENGINE) as ds:
+        return json.loads(ds.attrs.get("config", "{}"))
+
+
+def width_scene(r, cfg):
+    """The scene key of a run (attrs r, its stored config cfg): SCENE_KEYS and the sample's
+    refinement (the far field's grains), as one string."""
+    key = {k: str(r.get(k, "")) for k in SCENE_KEYS}
+    key["refinement"] = (cfg.get("sample") or {}).get("refinement")
+    return json.dumps(key, sort_keys=True)
+
+
+def _far_field(r, cfg):
+    """The coarsest grains of the run's chamber [D50] (1 unrefined)."""
+    ref = (cfg.get("sample") or {}).get("refinement")
+    if not ref:
+        return 1.0
+    return float(largest_scale(ref, float(r["D_root"]), float(r["D50"])))
+
+
+def width_runs(paths, rule=None):
+    """One dict per run file: its scene, width [D_root], packing seed, steady result and its
+    mean over its group's common depth window."""
+    rule = SteadyRule() if rule is None else rule
+    rows = []
+    for p in paths:
+        r, cfg = run_result(p, rule), _config(p)
+        rows.append(dict(
+            path=str(p), file=str(p).rsplit("/", 1)[-1], scene=width_scene(r, cfg),
+            mode=str(r["mode"]), ratio=float(r["ratio"]), walls=str(r.get("walls", "")),
+            D_root=float(r["D_root"]), far_field_D50=_far_field(r, cfg),
+            width_D_root=float(r["D_chamber"]) / float(r["D_root"]),
+            width_D50=float(r["D_chamber"]) / float(r["D50"]),
+            seed=int(r.get("seed", 0)), particles=int(r.get("particles", 0)),
+            steady=bool(r["steady"]), pressure=float(r["steady_mean_pressure"]),
+            sem=float(r["steady_sem_pressure"]), trend=float(r["steady_trend"]),
+            trend_ci=float(r["steady_trend_ci"]),
+            start_D_root=float(r["steady_start_depth"]) / float(r["D_root"]),
+            start=float(r["steady_start_depth"]), travel=float(r["travel"]),
+            travel_D_root=float(r["travel_D_root"]), max_overlap=float(r["max_overlap"]),
+            wall_seconds=float(r.get("wall_seconds", math.nan))))
+    keys = {}
+    for row in rows:
+        keys.setdefault(row["scene"], len(keys))
+    for scene, g in keys.items():
+        mine = [r for r in rows if r["scene"] == scene]
+        starts = [r["start"] for r in mine if np.isfinite(r["start"])]
+        lo = max(starts) if starts else math.nan
+        hi = min(r["travel"] for r in mine)
+        for r in mine:
+            r["group"] = g
+            r["common_from_D_root"] = lo / r["D_root"]
+            r["common_to_D_root"] = hi / r["D_root"]
+            m = window_mean(r["path"], lo, hi)[0] if np.isfinite(lo) and hi > lo else math.nan
+            r["common_pressure"] = float(m)
+    return rows
+
+
+def width_sizes(rows):
+    """Per group and width: packings, steady packings, the mean of the steady means and its
+    sigma (the pooled packing spread / sqrt(n); see the module doc)."""
+    out = []
+    for g in sorted({r["group"] for r in rows}):
+        mine = [r for r in rows if r["group"] == g]
+        widths = sorted({r["width_D_root"] for r in mine})
+        steady = {w: [r["pressure"] for r in mine if r["width_D_root"] == w and r["steady"]]
+                  for w in widths}
+        # pooled within-width variance over the widths with >= 2 steady packings
+        num = sum((len(v) - 1) * float(np.var(v, ddof=1)) for v in steady.values() if len(v) > 1)
+        dof = sum(len(v) - 1 for v in steady.values() if len(v) > 1)
+        pooled = math.sqrt(num / dof) if dof else math.nan
+        for w in widths:
+            at = [r for r in mine if r["width_D_root"] == w]
+            v = steady[w]
+            mean = float(np.mean(v)) if v else math.nan
+            if v and np.isfinite(pooled):
+                sigma, frm = pooled / math.sqrt(len(v)), "packing spread"
+            elif v:
+                sem = [r["sem"] for r in at if r["steady"]]
+                sigma, frm = math.sqrt(sum(s * s for s in sem)) / len(sem), "run SEM"
+            else:
+                sigma, frm = math.nan, "none steady"
+            out.append(dict(group=g, mode=at[0]["mode"], ratio=at[0]["ratio"],
+                            walls=at[0]["walls"], far_field_D50=at[0]["far_field_D50"],
+                            width_D_root=w, width_D50=at[0]["width_D50"], packings=len(at),
+                            steady_packings=len(v), pressure=mean, sigma=sigma,
+                            sigma_from=frm, packing_sd=pooled,
+                            common_pressure=float(np.mean([r["common_pressure"] for r in at])),
+                            particles=int(np.mean([r["particles"] for r in at]))))
+    return out
+
+
+def width_checks(sizes, tol=0.05):
+    """Successive widths of each group: (p_w - p_w2) / p_w2, its sigma, the verdict."""
+    out = []
+    for g in sorted({s["group"] for s in sizes}):
+        mine = sorted((s for s in sizes if s["group"] == g), key=lambda s: s["width_D_root"])
+        for a, b in zip(mine, mine[1:]):
+            every = (a["steady_packings"] == a["packings"] and
+                     b["steady_packings"] == b["packings"] and a["packings"] > 0 and
+                     b["packings"] > 0)
+            d = (a["pressure"] - b["pressure"]) / b["pressure"] if every else math.nan
+            sd = (math.hypot(a["sigma"], b["sigma"]) / b["pressure"]) if every else math.nan
+            ok = bool(every and np.isfinite(d) and abs(d) + Z95 * sd <= tol)
+            out.append(dict(group=g, width=a["width_D_root"], width_to=b["width_D_root"],
+                            rel_diff=d, rel_diff_sigma=sd, every_steady=every, converged=ok,
+                            sigma_from=f"{a['sigma_from']} / {b['sigma_from']}"))
+    return out
+
+
+def width_dataset(paths, rule=None, tol=0.05):
+    """The runs (dim width_run), the widths (dim width_size) and the checks (dim
+    width_check) as variables width_run_*, width_size_*, width_check_* (attrs width_tol)."""
+    runs = width_runs(list(paths), rule)
+    sizes = width_sizes(runs)
+    checks = width_checks(sizes, tol)
+    ds = xr.Dataset(attrs={"width_tol": float(tol)})
+    units = {"pressure": "Pa", "sem": "Pa", "sigma": "Pa", "packing_sd": "Pa",
+             "common_pressure": "Pa", "wall_seconds": "s", "start": "m", "travel": "m",
+             "width_D_root": "D_root", "width_D50": "D50", "D_root": "m", "width": "D_root",
+             "width_to": "D_root", "far_field_D50": "D50"}
+    for dim, rows in (("width_run", runs), ("width_size", sizes), ("width_check", checks)):
+        if not rows:
+            continue
+        for k in rows[0]:
+            if k in ("path", "scene"):
+                continue
+            ds[f"{dim}_{k}"] = (dim, np.array([r[k] for r in rows]), {"units": units.get(k, "1")})
+    return ds
+
+
+def _rows(ds, dim):
+    n = ds.sizes.get(dim, 0)
+    keys = [k for k in ds if k.startswith(dim + "_")]
+    return [{k[len(dim) + 1:]: ds[k].values[i] for k in keys} for i in range(n)]
+
+
+def width_markdown(ds):
+    """The report's tables of the stored width series (empty string without any)."""
+    if "width_size_width_D_root" not in ds:
+        return ""
+    tol = float(ds.attrs.get("width_tol", 0.05))
+    lines = ["| scene | width [D_root] | grains | packings (steady) | steady mean over the "
+             "packings [MPa] | sigma | mean over the common depths [MPa] |",
+             "|---|---|---|---|---|---|---|"]
+    for s in _rows(ds, "width_size"):
+        scene = (f"{s['mode']} at {float(s['ratio']):g}, {WALLS.get(str(s['walls']), s['walls'])}"
+                 f", far field {float(s['far_field_D50']):g} D50")
+        p = float(s["pressure"])
+        lines.append(
+            f"| {scene} | {float(s['width_D_root']):g} | {int(s['particles']):,} | "
+            f"{int(s['packings'])} ({int(s['steady_packings'])}) | "
+            + (f"{p / 1e6:.4g}" if np.isfinite(p) else "-") + " | "
+            + (f"{float(s['sigma']) / 1e6:.2g} ({s['sigma_from']})"
+               if np.isfinite(float(s["sigma"])) else "-")
+            + f" | {float(s['common_pressure']) / 1e6:.4g} |")
+    lines += ["", "| runs | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
+              "from) | travel [D_root] | largest overlap [R] |", "|---|---|---|---|---|---|"]
+    for r in _rows(ds, "width_run"):
+        val = (f"{float(r['pressure']) / 1e6:.4g} +/- {float(r['sem']) / 1e6:.2g} "
+               f"({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%}, from "
+               f"{float(r['start_D_root']):.2f} D_root)" if bool(r["steady"]) else
+               f"not steady ({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%})")
+        lines.append(f"| {r['file']} | {float(r['width_D_root']):g} | {int(r['seed'])} | {val} | "
+                     f"{float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} |")
+    checks = _rows(ds, "width_check")
+    if checks:
+        lines += ["", "| widths [D_root] | narrower - wider, over the wider | verdict |",
+                  "|---|---|---|"]
+        for c in checks:
+            d = float(c["rel_diff"])
+            diff = f"{d:+.1%} +/- {float(c['rel_diff_sigma']):.1%} ({c['sigma_from']})" \
+                if np.isfinite(d) else "-"
+            verdict = (f"**converged** at {float(c['width']):g} D_root (within {tol:.0%} with "
+                       "the 95 % interval)" if bool(c["converged"]) else
+                       ("not every packing steady" if not bool(c["every_steady"])
+                        else f"apart by more than {tol:.0%} with the 95 % interval"))
+            lines.append(f"| {float(c['width']):g} -> {float(c['width_to']):g} | {diff} | "
+                         f"{verdict} |")
+    return "\n".join(lines) + "\n"

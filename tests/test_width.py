@@ -1,0 +1,120 @@
+"""One scene at several chamber widths (analysis/width.py): grouped by scene, each width's
+sigma the packing spread, the chamber study's successive-size verdict (5 %)."""
+
+import json
+import math
+
+import pytest
+import xarray as xr
+
+from rootsweep import store
+from rootsweep.analysis import summary, width
+from rootsweep.report import write_report
+from synthetic_results import write_run
+
+D_ROOT = 6.8e-3
+AREA = math.pi * D_ROOT ** 2 / 4
+
+
+def _run(path, force, chamber, seed=0, far=None, **kw):
+    """A steady growth run at 6.8 in a chamber `chamber` D_root wide (packing `seed`), side
+    walls; `far` a refinement dict written into its stored config (another far field)."""
+    p = write_run(path, "growth", 6.8, force, D_chamber=chamber * D_ROOT, run_seed=seed,
+                  sem_force=0.001 * force, **kw)
+    with xr.open_dataset(p, engine="h5netcdf") as ds:
+        ds = ds.load()
+    ds.attrs["walls"] = "lateral_servo"
+    if far is not None:
+        cfg = json.loads(ds.attrs["config"])
+        cfg["sample"] = {"refinement": far}
+        ds.attrs["config"] = json.dumps(cfg)
+    return store.write(ds, p)
+
+
+def _series(tmp_path, f20, f40, tag=""):
+    a = _run(tmp_path / f"w20{tag}" / "g.h5", f20, 20)
+    b = [_run(tmp_path / f"w40{tag}_{k}" / "g.h5", f, 40, seed=k) for k, f in enumerate(f40)]
+    return [a] + b
+
+
+def test_successive_widths_within_five_percent(tmp_path):
+    """20 D_root on one packing (100 N), 40 D_root on two (101, 99 N): the pooled packing SD
+    is sd(101, 99) = sqrt(2) N, the 20 D_root sigma sqrt(2) / 1, the 40 D_root one
+    sqrt(2) / sqrt(2) = 1 N: d = 0, sigma_d = sqrt(3) %, |d| + 1.96 sigma_d = 3.4 % <= 5 %:
+    converged at 20. The same runs with the 20 D_root packing at 108 N: +8 %, apart."""
+    ds = width.width_dataset(_series(tmp_path, 100.0, [101.0, 99.0]))
+    assert list(ds["width_size_width_D_root"].values) == pytest.approx([20.0, 40.0])
+    assert list(ds["width_size_packings"].values) == [1, 2]
+    sig = ds["width_size_sigma"].values * AREA
+    assert sig == pytest.approx([math.sqrt(2.0), 1.0], rel=1e-6)
+    assert set(ds["width_size_sigma_from"].values) == {"packing spread"}
+    assert ds.sizes["width_check"] == 1
+    assert ds["width_check_rel_diff"].values[0] == pytest.approx(0.0, abs=1e-9)
+    assert ds["width_check_rel_diff_sigma"].values[0] == pytest.approx(math.sqrt(3) / 100,
+                                                                      rel=1e-6)
+    assert bool(ds["width_check_converged"].values[0])
+    ds = width.width_dataset(_series(tmp_path, 108.0, [101.0, 99.0], "b"))
+    assert ds["width_check_rel_diff"].values[0] == pytest.approx(0.08, rel=1e-6)
+    assert not bool(ds["width_check_converged"].values[0])
+
+
+def test_a_wide_packing_spread_refuses_the_verdict(tmp_path):
+    """Equal means (100 N at both widths) but packings 110 and 90 N at 40 D_root: the spread
+    (SD 14 N), not the runs' 0.1 % SEM, is the sigma, and it refuses the verdict; with one
+    packing per width the runs' SEM is all there is, and the verdict says so."""
+    ds = width.width_dataset(_series(tmp_path, 100.0, [110.0, 90.0]))
+    assert ds["width_check_rel_diff"].values[0] == pytest.approx(0.0, abs=1e-9)
+    assert ds["width_check_rel_diff_sigma"].values[0] > 0.15
+    assert not bool(ds["width_check_converged"].values[0])
+    ds = width.width_dataset(_series(tmp_path, 100.0, [100.0], "one"))
+    assert set(ds["width_size_sigma_from"].values) == {"run SEM"}
+    assert bool(ds["width_check_converged"].values[0])
+    assert "run SEM / run SEM" in width.width_markdown(ds)
+
+
+def test_a_climbing_run_leaves_no_verdict(tmp_path):
+    """One 40 D_root packing ramps +60 %: not steady, its width keeps the steady one's mean
+    but the pair has no verdict (every packing must be steady)."""
+    runs = _series(tmp_path, 100.0, [100.0])
+    runs.append(_run(tmp_path / "ramp" / "g.h5", 100.0, 40, seed=5, ramp=0.6))
+    ds = width.width_dataset(runs)
+    assert list(ds["width_size_steady_packings"].values) == [1, 1]
+    assert list(ds["width_size_packings"].values) == [1, 2]
+    assert not bool(ds["width_check_every_steady"].values[0])
+    assert not bool(ds["width_check_converged"].values[0])
+    assert "not every packing steady" in width.width_markdown(ds)
+
+
+def test_another_far_field_is_another_scene(tmp_path):
+    """A 40 D_root run with a refinement capped at 6 D50 is not averaged with the unrefined
+    ones: two groups, and the group with one width has no check."""
+    runs = _series(tmp_path, 100.0, [100.0])
+    far = {"per_root": 1.0, "per_d50": 5.0, "factor": 1.5, "max_scale": 6.0, "layers": 4}
+    runs.append(_run(tmp_path / "far" / "g.h5", 130.0, 40, far=far))
+    ds = width.width_dataset(runs)
+    assert ds.sizes["width_size"] == 3 and ds.sizes["width_check"] == 1
+    groups = ds["width_size_group"].values
+    assert len(set(groups)) == 2
+    farther = [i for i in range(3) if ds["width_size_far_field_D50"].values[i] == 6.0]
+    assert len(farther) == 1 and ds["width_size_packings"].values[farther[0]] == 1
+
+
+def test_the_report_and_fig5_show_the_series(tmp_path):
+    """analyse(widths=) puts the series in the sweep file; the report prints its section and
+    draw_widths draws one marker per width, the converged width marked."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from rootsweep.plots.chamber import draw_widths
+    runs = _series(tmp_path, 100.0, [101.0, 99.0])
+    out = tmp_path / "sweep.h5"
+    ds = summary.analyse([runs[0]], out_path=out, reduction_ratios=(), force_ratios=(),
+                         widths=runs)
+    assert ds.sizes["width_size"] == 2
+    md = write_report(out, tmp_path / "figures", tmp_path / "report.md").read_text()
+    assert "## Wider chambers: successive sizes" in md
+    assert "**converged** at 20 D_root" in md
+    fig, ax = plt.subplots()
+    assert draw_widths(ax, ds, 6.8) == 2 and draw_widths(ax, ds, 2.6) == 0
+    assert any("converged: 20" in t.get_text() for t in ax.texts)
+    plt.close(fig)
