@@ -150,7 +150,7 @@ analysis:
   stored_bracket: docs/reproduction/converged/bracket
   # stored_report's width series: the profile's slab at 6.8 with its far field capped at
   # 6 D50, 20 and 40 D_root, side walls (analysis/width.py; docs/reproduction/widths/)
-  stored_widths: docs/reproduction/widths
+  stored_widths: [docs/reproduction/widths/rounds]
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

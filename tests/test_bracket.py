@@ -156,3 +156,11 @@ def test_stored_folder_must_exist(tmp_path, key):
     cfg["analysis"][key] = str(tmp_path / "nowhere")
     with pytest.raises(ValueError, match=f"analysis.{key}"):
         getattr(SweepPlan(cfg), key)()
+    if key == "stored_widths":
+        # a list of folders, one series each, in the order given
+        other = tmp_path / "other"
+        other.mkdir()
+        (other / "c.h5").write_text("")
+        cfg["analysis"][key] = [str(other), str(folder)]
+        assert [p.rsplit("/", 1)[-1] for p in SweepPlan(cfg).stored_widths()] == \
+            ["c.h5", "a.h5", "b.h5"]

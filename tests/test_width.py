@@ -32,8 +32,9 @@ def _run(path, force, chamber, seed=0, far=None, **kw):
 
 
 def _series(tmp_path, f20, f40, tag=""):
-    a = _run(tmp_path / f"w20{tag}" / "g.h5", f20, 20)
-    b = [_run(tmp_path / f"w40{tag}_{k}" / "g.h5", f, 40, seed=k) for k, f in enumerate(f40)]
+    """One folder (one series): 20 D_root on one packing, 40 D_root on len(f40)."""
+    a = _run(tmp_path / f"s{tag}" / "w20.h5", f20, 20)
+    b = [_run(tmp_path / f"s{tag}" / f"w40_{k}.h5", f, 40, seed=k) for k, f in enumerate(f40)]
     return [a] + b
 
 
@@ -76,7 +77,7 @@ def test_a_climbing_run_leaves_no_verdict(tmp_path):
     """One 40 D_root packing ramps +60 %: not steady, its width keeps the steady one's mean
     but the pair has no verdict (every packing must be steady)."""
     runs = _series(tmp_path, 100.0, [100.0])
-    runs.append(_run(tmp_path / "ramp" / "g.h5", 100.0, 40, seed=5, ramp=0.6))
+    runs.append(_run(tmp_path / "s" / "ramp.h5", 100.0, 40, seed=5, ramp=0.6))
     ds = width.width_dataset(runs)
     assert list(ds["width_size_steady_packings"].values) == [1, 1]
     assert list(ds["width_size_packings"].values) == [1, 2]
@@ -90,7 +91,7 @@ def test_another_far_field_is_another_scene(tmp_path):
     ones: two groups, and the group with one width has no check."""
     runs = _series(tmp_path, 100.0, [100.0])
     far = {"per_root": 1.0, "per_d50": 5.0, "factor": 1.5, "max_scale": 6.0, "layers": 4}
-    runs.append(_run(tmp_path / "far" / "g.h5", 130.0, 40, far=far))
+    runs.append(_run(tmp_path / "s" / "far.h5", 130.0, 40, far=far))
     ds = width.width_dataset(runs)
     assert ds.sizes["width_size"] == 3 and ds.sizes["width_check"] == 1
     groups = ds["width_size_group"].values
@@ -114,7 +115,27 @@ def test_the_report_and_fig5_show_the_series(tmp_path):
     md = write_report(out, tmp_path / "figures", tmp_path / "report.md").read_text()
     assert "## Wider chambers: successive sizes" in md
     assert "**converged** at 20 D_root" in md
+    assert "| - / - | - |" in md  # no soil diagnostics in these files: shown as absent
     fig, ax = plt.subplots()
     assert draw_widths(ax, ds, 6.8) == 2 and draw_widths(ax, ds, 2.6) == 0
     assert any("converged: 20" in t.get_text() for t in ax.texts)
     plt.close(fig)
+
+
+def test_two_folders_are_two_series(tmp_path):
+    """The same scene in two folders (e.g. two compaction protocols, which the run files do
+    not tell apart) is two series, each with its own verdict, named by its folder."""
+    a = [_run(tmp_path / "rounds" / f"g{k}.h5", f, w, seed=k)
+         for k, (f, w) in enumerate(((100.0, 20), (101.0, 40)))]
+    b = [_run(tmp_path / "low_friction" / f"g{k}.h5", f, w, seed=k)
+         for k, (f, w) in enumerate(((100.0, 20), (130.0, 40)))]
+    ds = width.width_dataset(a + b)
+    assert ds.sizes["width_size"] == 4 and ds.sizes["width_check"] == 2
+    by = {str(ds["width_size_series"].values[i]): int(ds["width_size_group"].values[i])
+          for i in range(4)}
+    assert set(by) == {"rounds", "low_friction"}
+    ok = {int(ds["width_check_group"].values[j]): bool(ds["width_check_converged"].values[j])
+          for j in range(2)}
+    assert ok[by["rounds"]] and not ok[by["low_friction"]]
+    md = width.width_markdown(ds)
+    assert "| rounds | 20 -> 40 |" in md and "| low_friction | 20 -> 40 |" in md

@@ -177,7 +177,7 @@ properties:
       stored_packing: {type: string, description: "a stored packing (e.g. docs/reproduction/converged/packing/plain_c12.h5) whose grain-grain normal forces the stored_report's Fig. 7 and <F_tip>/<F_particles> use"}
       stored_triaxial: {type: string, description: "a stored periodic triaxial test (e.g. docs/reproduction/triaxial_sizes/tests/periodic_n8000_p0.41_s0.h5) whose peak angle the stored_report's pile line uses"}
       stored_bracket: {type: string, description: "a folder of run files with the other boundary type (penetration.walls) on the same packings as stored runs (e.g. docs/reproduction/converged/bracket), each compared with its twin in the stored_report; absent for none"}
-      stored_widths: {type: string, description: "a folder of run files of one scene at two or more chamber widths (e.g. docs/reproduction/widths), the successive-size verdict in the stored_report and Fig. 5 (a); absent for none"}
+      stored_widths: {type: [string, array], items: {type: string}, description: "a folder of run files of one scene at two or more chamber widths, or a list of such folders, one series each (e.g. docs/reproduction/widths/rounds), the successive-size verdict in the stored_report and Fig. 5 (a); absent for none"}
       chamber_study: {type: array, items: {type: string}, description: "stored chamber-study analysis files (e.g. docs/reproduction/chamber/analysis_ratio~6.8.h5), one Fig. 5 panel each, that the report draws on; [] for none"}
     required: [force_ratios]
   speed_vs_error:

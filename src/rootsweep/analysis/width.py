@@ -3,8 +3,9 @@ answer?
 
 A folder of run files of one scene (mode, ratio, boundary type, slab, refinement, velocity,
 representation, time step, sector) at two or more chamber widths, each width over one or
-more packings (seeds). Runs are grouped by that scene (``width_scene``): another far field
-or slab is another group, never averaged in.
+more packings (seeds); several folders are several series (e.g. two compaction protocols,
+which the run attributes do not tell apart). Runs are grouped by folder and scene
+(``width_scene``): another folder, far field or slab is another group, never averaged in.
 
 Per width: the mean of the packings' steady means. Its sigma is the packing-to-packing
 spread, not a run's SEM (one run's blocking SEM, a fraction of a percent, says nothing about
@@ -24,6 +25,7 @@ transient that one run's window reaches into shows as a difference between the t
 
 import json
 import math
+import os
 
 import numpy as np
 import xarray as xr
@@ -68,8 +70,10 @@ def width_runs(paths, rule=None):
     rows = []
     for p in paths:
         r, cfg = run_result(p, rule), _config(p)
+        folder = os.path.dirname(os.path.normpath(str(p)))
         rows.append(dict(
-            path=str(p), file=str(p).rsplit("/", 1)[-1], scene=width_scene(r, cfg),
+            path=str(p), file=os.path.basename(str(p)), series=os.path.basename(folder),
+            scene=folder + "|" + width_scene(r, cfg),
             mode=str(r["mode"]), ratio=float(r["ratio"]), walls=str(r.get("walls", "")),
             D_root=float(r["D_root"]), far_field_D50=_far_field(r, cfg),
             width_D_root=float(r["D_chamber"]) / float(r["D_root"]),
@@ -81,7 +85,13 @@ def width_runs(paths, rule=None):
             start_D_root=float(r["steady_start_depth"]) / float(r["D_root"]),
             start=float(r["steady_start_depth"]), travel=float(r["travel"]),
             travel_D_root=float(r["travel_D_root"]), max_overlap=float(r["max_overlap"]),
-            wall_seconds=float(r.get("wall_seconds", math.nan))))
+            wall_seconds=float(r.get("wall_seconds", math.nan)),
+            # the soil the tip meets (runs since the soil diagnostics: within 0.5 / 1 D_root
+            # of the axis below the tip's start; NaN in older files) and the friction the
+            # compaction stopped at: what a width series must hold fixed
+            soil_porosity_ahead=float(r.get("soil_porosity_ahead", math.nan)),
+            soil_porosity_near=float(r.get("soil_porosity_near", math.nan)),
+            compaction_friction_deg=float(r.get("packing_compaction_friction_deg", math.nan))))
     keys = {}
     for row in rows:
         keys.setdefault(row["scene"], len(keys))
@@ -123,7 +133,8 @@ def width_sizes(rows):
                 sigma, frm = math.sqrt(sum(s * s for s in sem)) / len(sem), "run SEM"
             else:
                 sigma, frm = math.nan, "none steady"
-            out.append(dict(group=g, mode=at[0]["mode"], ratio=at[0]["ratio"],
+            out.append(dict(group=g, series=at[0]["series"], mode=at[0]["mode"],
+                            ratio=at[0]["ratio"],
                             walls=at[0]["walls"], far_field_D50=at[0]["far_field_D50"],
                             width_D_root=w, width_D50=at[0]["width_D50"], packings=len(at),
                             steady_packings=len(v), pressure=mean, sigma=sigma,
@@ -178,6 +189,11 @@ def _rows(ds, dim):
     return [{k[len(dim) + 1:]: ds[k].values[i] for k in keys} for i in range(n)]
 
 
+def _num(v, fmt):
+    v = float(v)
+    return format(v, fmt) if np.isfinite(v) else "-"
+
+
 def width_markdown(ds):
     """The report's tables of the stored width series (empty string without any)."""
     if "width_size_width_D_root" not in ds:
@@ -187,8 +203,9 @@ def width_markdown(ds):
              "packings [MPa] | sigma | mean over the common depths [MPa] |",
              "|---|---|---|---|---|---|---|"]
     for s in _rows(ds, "width_size"):
-        scene = (f"{s['mode']} at {float(s['ratio']):g}, {WALLS.get(str(s['walls']), s['walls'])}"
-                 f", far field {float(s['far_field_D50']):g} D50")
+        scene = (f"{s['series']}: {s['mode']} at {float(s['ratio']):g}, "
+                 f"{WALLS.get(str(s['walls']), s['walls'])}, far field "
+                 f"{float(s['far_field_D50']):g} D50")
         p = float(s["pressure"])
         lines.append(
             f"| {scene} | {float(s['width_D_root']):g} | {int(s['particles']):,} | "
@@ -197,19 +214,24 @@ def width_markdown(ds):
             + (f"{float(s['sigma']) / 1e6:.2g} ({s['sigma_from']})"
                if np.isfinite(float(s["sigma"])) else "-")
             + f" | {float(s['common_pressure']) / 1e6:.4g} |")
-    lines += ["", "| runs | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
-              "from) | travel [D_root] | largest overlap [R] |", "|---|---|---|---|---|---|"]
+    lines += ["", "| series | run | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
+              "from) | travel [D_root] | largest overlap [R] | soil ahead of the tip, porosity "
+              "within 0.5 / 1 D_root | compaction's friction [deg] |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for r in _rows(ds, "width_run"):
         val = (f"{float(r['pressure']) / 1e6:.4g} +/- {float(r['sem']) / 1e6:.2g} "
                f"({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%}, from "
                f"{float(r['start_D_root']):.2f} D_root)" if bool(r["steady"]) else
                f"not steady ({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%})")
-        lines.append(f"| {r['file']} | {float(r['width_D_root']):g} | {int(r['seed'])} | {val} | "
-                     f"{float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} |")
+        lines.append(f"| {r['series']} | {r['file']} | {float(r['width_D_root']):g} | {int(r['seed'])} | {val} | "
+                     f"{float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} | "
+                     f"{_num(r['soil_porosity_ahead'], '.3f')} / {_num(r['soil_porosity_near'], '.3f')} | "
+                     f"{_num(r['compaction_friction_deg'], '.2f')} |")
     checks = _rows(ds, "width_check")
     if checks:
-        lines += ["", "| widths [D_root] | narrower - wider, over the wider | verdict |",
-                  "|---|---|---|"]
+        series = {int(s["group"]): str(s["series"]) for s in _rows(ds, "width_size")}
+        lines += ["", "| series | widths [D_root] | narrower - wider, over the wider | verdict |",
+                  "|---|---|---|---|"]
         for c in checks:
             d = float(c["rel_diff"])
             diff = f"{d:+.1%} +/- {float(c['rel_diff_sigma']):.1%} ({c['sigma_from']})" \
@@ -218,6 +240,7 @@ def width_markdown(ds):
                        "the 95 % interval)" if bool(c["converged"]) else
                        ("not every packing steady" if not bool(c["every_steady"])
                         else f"apart by more than {tol:.0%} with the 95 % interval"))
-            lines.append(f"| {float(c['width']):g} -> {float(c['width_to']):g} | {diff} | "
+            lines.append(f"| {series.get(int(c['group']), '')} | {float(c['width']):g} -> "
+                         f"{float(c['width_to']):g} | {diff} | "
                          f"{verdict} |")
     return "\n".join(lines) + "\n"

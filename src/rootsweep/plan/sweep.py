@@ -217,15 +217,19 @@ class SweepPlan:
 
     def stored_widths(self):
         """Committed runs of one scene at several chamber widths (analysis.stored_widths: a
-        folder of run files, analysis/width.py); [] without."""
-        folder = (self.config.get("analysis") or {}).get("stored_widths")
-        if not folder:
+        folder of run files, or a list of folders, one series each: analysis/width.py);
+        [] without."""
+        folders = (self.config.get("analysis") or {}).get("stored_widths")
+        if not folders:
             return []
-        if not os.path.isdir(folder):
-            raise ValueError(f"analysis.stored_widths: {folder!r} is not a folder (a folder of "
-                             "run files of one scene at several chamber widths; leave the key "
-                             "out for none)")
-        return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
+        out = []
+        for folder in [folders] if isinstance(folders, str) else list(folders):
+            if not os.path.isdir(folder):
+                raise ValueError(f"analysis.stored_widths: {folder!r} is not a folder (a folder "
+                                 "of run files of one scene at several chamber widths, or a "
+                                 "list of such folders; leave the key out for none)")
+            out += sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
+        return out
 
     def is_stored(self, path):
         return bool(self.stored_runs) and \

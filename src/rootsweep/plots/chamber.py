@@ -175,11 +175,12 @@ def draw_widths(ax, sweep, ratio, mode="growth"):
     sel = [i for i in range(n) if str(sweep["width_size_mode"].values[i]) == mode
            and float(sweep["width_size_ratio"].values[i]) == float(ratio)]
     drawn = 0
-    for g in sorted({int(sweep["width_size_group"].values[i]) for i in sel}):
+    for n_series, g in enumerate(sorted({int(sweep["width_size_group"].values[i]) for i in sel})):
         mine = [i for i in sel if int(sweep["width_size_group"].values[i]) == g]
         walls = str(sweep["width_size_walls"].values[mine[0]])
         style = WALL_STYLE.get(walls, WALL_STYLE["lateral_servo"])
         far = float(sweep["width_size_far_field_D50"].values[mine[0]])
+        series = str(sweep["width_size_series"].values[mine[0]])
         w = sweep["width_size_width_D_root"].values[mine].astype(float)
         p = sweep["width_size_pressure"].values[mine].astype(float) / 1e6
         e = 2 * sweep["width_size_sigma"].values[mine].astype(float) / 1e6
@@ -188,10 +189,11 @@ def draw_widths(ax, sweep, ratio, mode="growth"):
         if not ok.any():
             continue
         short = style["label"].split(" (")[0].replace(" at the pressure", "")
-        ax.errorbar(w[ok], p[ok], yerr=e[ok], fmt=style["marker"], ls="-", color="0.45",
+        grey = ("0.45", "0.7", "0.25", "0.55")[n_series % 4]
+        ax.errorbar(w[ok], p[ok], yerr=e[ok], fmt=style["marker"], ls="-", color=grey,
                     mfc="white", ms=6, capsize=3, lw=0.8,
                     label=f"{short}, steady: the profile's slab, far field {far:g} $D_{{50}}$, "
-                          f"{'/'.join(str(x) for x in k[ok])} packings")
+                          f"{series}, {'/'.join(str(x) for x in k[ok])} packings")
         drawn += int(ok.sum())
         if "width_check_group" in sweep:
             for j in range(sweep.sizes["width_check"]):
