@@ -148,9 +148,13 @@ analysis:
   # stored_report's twin pairs: rigid-wall runs (penetration.walls: fixed) on the packings of
   # stored runs, each compared with its side-wall twin record by record (analysis/bracket.py)
   stored_bracket: docs/reproduction/converged/bracket
-  # stored_report's width series: the profile's slab at 6.8 with its far field capped at
-  # 6 D50, 20 and 40 D_root, side walls (analysis/width.py; docs/reproduction/widths/)
-  stored_widths: [docs/reproduction/widths/rounds]
+  # stored_report's width series (analysis/width.py; docs/reproduction/widths/): the
+  # profile's slab at 6.8, its far field capped at 6 D50, 20 and 40 D_root, side walls; one
+  # folder a compaction protocol (the profile's friction rounds; grown at 3.31 deg).
+  # Measured: at equal soil ahead of the tip (0.380 / 0.381) 40 D_root is +15.7 % above
+  # 20 D_root (19.65 against 16.99 MPa): 20 D_root is not converged at 6.8 (README,
+  # "Beyond the paper's chamber")
+  stored_widths: [docs/reproduction/widths/rounds, docs/reproduction/widths/low_friction]
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

@@ -76,8 +76,9 @@ def width_runs(paths, rule=None):
             scene=folder + "|" + width_scene(r, cfg),
             mode=str(r["mode"]), ratio=float(r["ratio"]), walls=str(r.get("walls", "")),
             D_root=float(r["D_root"]), far_field_D50=_far_field(r, cfg),
-            width_D_root=float(r["D_chamber"]) / float(r["D_root"]),
-            width_D50=float(r["D_chamber"]) / float(r["D50"]),
+            # rounded: D_chamber / D_root of one width can differ in the last bits
+            width_D_root=round(float(r["D_chamber"]) / float(r["D_root"]), 6),
+            width_D50=round(float(r["D_chamber"]) / float(r["D50"]), 6),
             seed=int(r.get("seed", 0)), particles=int(r.get("particles", 0)),
             steady=bool(r["steady"]), pressure=float(r["steady_mean_pressure"]),
             sem=float(r["steady_sem_pressure"]), trend=float(r["steady_trend"]),

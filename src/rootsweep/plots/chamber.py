@@ -207,8 +207,9 @@ def draw_widths(ax, sweep, ratio, mode="growth"):
                     break
     if drawn and ax.get_xscale() == "log":
         # the study's widths and the series' on the axis
-        ticks = {float(t) for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]}
-        _plain_ticks(ax, sorted(ticks | {float(x) for x in
+        lo, hi = ax.get_xlim()
+        ticks = {round(float(t), 6) for t in ax.get_xticks() if lo <= t <= hi}
+        _plain_ticks(ax, sorted(ticks | {round(float(x), 6) for x in
                                          sweep["width_size_width_D_root"].values[sel]}))
     return drawn
 
