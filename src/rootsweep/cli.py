@@ -103,6 +103,10 @@ def _compact(args):
     attrs["H_chamber"] = float(smp.get("H_chamber") or smp["D_chamber"])
     attrs["compaction_method"] = smp["compaction"].get("method", "walls")
     attrs["sector"] = smp.get("sector", "full")
+    from .scenes.sample import judged_porosity, judges_box
+    # the porosity the friction rounds judged (compaction.porosity_at) and its value
+    attrs["porosity_judged"] = "box" if judges_box(smp) else "tip"
+    attrs["judged_porosity"] = float(judged_porosity(s, smp))
     core = ""
     if smp.get("refinement"):
         from .scenes.sample import refined_core

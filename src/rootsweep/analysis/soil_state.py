@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dem.diagnostics import local_porosity
+from ..dem.diagnostics import local_porosity, tip_slab
 
 
 @dataclass
@@ -87,11 +87,11 @@ def packing_profile(ds, bands_root=(0.0, 0.5, 1.0, 2.0, 4.0, 8.0), depth_root=5.
     pos = np.asarray(ds["position"].values, dtype=float)
     rad = np.asarray(ds["radius"].values, dtype=float)
     tip = float(intr[I_ZTIP])
-    z_lo = max(box[4] + d_root, tip - depth_root * d_root)
-    if z_lo >= tip:  # a slab thinner than 1 D_root below the tip: all of it
-        z_lo = float(box[4])
-    if z_lo >= tip:
-        raise ValueError("packing_profile: the intruder's tip is at or below the base")
+    try:
+        z_lo = tip_slab(box, tip, d_root, depth_root)[0]
+    except ValueError:
+        raise ValueError("packing_profile: the intruder's tip is at or below the base") \
+            from None
     reach = np.hypot(max(box[1] - intr[I_AX], intr[I_AX] - box[0]),
                      max(box[3] - intr[I_AY], intr[I_AY] - box[2]))
     edges = [e * d_root for e in bands_root if e * d_root <= reach]

@@ -240,3 +240,28 @@ def local_porosity(pos, rad, box, centre_xy, radius, z_lo, z_hi, samples=200_000
         solid[np.concatenate([np.asarray(h, dtype=np.int64) for h in hits])] = True
     n = float(np.mean(~solid))
     return n, math.sqrt(n * (1.0 - n) / samples)
+
+
+def tip_slab(box, z_tip, d_root, depth_root=5.0):
+    """(z_lo, z_hi) [m] of the soil ahead of a tip at height z_tip: from depth_root D_root
+    below it (less where the base is nearer, keeping 1 D_root above it; all the soil below
+    the tip where that leaves none) up to the tip. ValueError when the tip is at or below
+    the base."""
+    z_lo = max(box[4] + d_root, z_tip - depth_root * d_root)
+    if z_lo >= z_tip:  # a slab thinner than 1 D_root below the tip: all of it
+        z_lo = float(box[4])
+    if z_lo >= z_tip:
+        raise ValueError("tip_slab: the intruder's tip is at or below the base")
+    return float(z_lo), float(z_tip)
+
+
+def tip_porosity(pos, rad, box, intr, radius_root=1.0, depth_root=5.0, samples=200_000):
+    """(porosity, standard error) of the soil ahead of the intruder's tip: local_porosity
+    within radius_root D_root of its axis over tip_slab (the slab `rootsweep soil` rings),
+    seed 0 (the same state gives the same number: a resumed compaction judges as the
+    uninterrupted one)."""
+    from .intruder import I_AX, I_AY, I_R, I_ZTIP
+    d_root = 2.0 * float(intr[I_R])
+    z_lo, z_hi = tip_slab(box, float(intr[I_ZTIP]), d_root, depth_root)
+    return local_porosity(pos, rad, box, (float(intr[I_AX]), float(intr[I_AY])),
+                          radius_root * d_root, z_lo, z_hi, samples=samples, seed=0)

@@ -302,6 +302,35 @@ def round_chunks(smp):
     return int(c["round_chunks"])
 
 
+def judges_box(smp):
+    """Whether the friction rounds judge the whole box's porosity: compaction.porosity_at =
+    box, or a packing without an intruder (a triaxial cell: no tip, its box is its soil)."""
+    return smp["compaction"].get("porosity_at", "box") == "box" or not smp.get("intruder")
+
+
+def judged_porosity(s, smp):
+    """The porosity the friction rounds judge against sample.porosity: the whole box's
+    (compaction.porosity_at = box), or that of the soil ahead of the intruder's tip (tip:
+    dem.diagnostics.tip_porosity within compaction.tip_porosity_radius_per_root D_root of
+    its axis). Measured at 6.8 (docs/reproduction/widths/README.md): box-judged packings
+    leave 0.375-0.397 ahead of the tip for a box at 0.400-0.408, and the tip pressure moves
+    by about 1 % per 0.001 of it."""
+    if judges_box(smp):
+        return dg.porosity(s)
+    c = smp["compaction"]
+    return dg.tip_porosity(s.pos, s.rad, s.walls.pos, s.intr,
+                           radius_root=c["tip_porosity_radius_per_root"])[0]
+
+
+def judged_where(smp):
+    """Words for judged_porosity's region (error messages)."""
+    c = smp["compaction"]
+    if judges_box(smp):
+        return "the whole box"
+    return (f"the soil within {c['tip_porosity_radius_per_root']:g} D_root of the axis "
+            f"ahead of the tip, compaction.porosity_at = tip")
+
+
 def by_core_servo(smp):
     """Whether a compaction ends with the core servo (compaction.core_servo_from_ratio): a
     refined packing with D_root/D50 at or above it."""
@@ -465,13 +494,15 @@ class Compaction:
             if np.all(np.abs(held - p) <= smp["stress_tol"] * p) and \
                     ub < 10 * smp["unbalanced_tol"]:
                 self.stages.append(("compaction", st["phi"], s.steps, dg.porosity(s)))
-                if dg.porosity(s) < target - smp["porosity_tol"]:
+                judged = judged_porosity(s, smp)
+                if judged < target - smp["porosity_tol"]:
                     key = "low_friction_growth_deg" if by_low_friction_growth(smp) \
                         else "friction_start_deg"
                     raise ConfigError(
                         f"sample.porosity = {target}: compaction at the starting friction "
-                        f"({st['phi']} deg) already gives porosity {dg.porosity(s):.4f}, "
-                        f"below the target. Raise sample.compaction.{key} "
+                        f"({st['phi']} deg) already gives porosity {judged:.4f} "
+                        f"({judged_where(smp)}), below the target. Raise "
+                        f"sample.compaction.{key} "
                         f"(allowed [0, 90)).")
                 st["tan_phi"] = math.tan(math.radians(st["phi"]))
                 st["stage"], st["k"] = "lower", 0
@@ -479,7 +510,7 @@ class Compaction:
             # 2. lower the friction while the porosity is above target: round_chunks(smp)
             # chunks a round
             if st["k"] == 0:
-                if not dg.porosity(s) > target:
+                if not judged_porosity(s, smp) > target:
                     st["stage"] = "frictionless" if st["tan_phi"] == 0.0 else "check"
                     return
                 tan_phi = st["tan_phi"]
@@ -504,7 +535,7 @@ class Compaction:
             # criterion is for the final state: a frictionless packing creeps on and rarely
             # meets it, 800,000 steps at 1,000 grains around a large intruder; the servo walls
             # swing by +/- 2 % about the target in this stage)
-            if not dg.porosity(s) > target:
+            if not judged_porosity(s, smp) > target:
                 st["stage"] = "check"
                 return
             ok, sig, ub = self._chunk(s, "frictionless")
@@ -513,11 +544,12 @@ class Compaction:
                     ub < 10 * smp["unbalanced_tol"]:
                 st["stage"] = "check"
         elif stage == "check":
-            reached = dg.porosity(s)
+            reached = judged_porosity(s, smp)
             if reached > target + smp["porosity_tol"]:
                 raise ConfigError(
                     f"sample.porosity = {target} cannot be reached with this PSD and chamber: "
-                    f"frictionless compaction to {p / 1e3:g} kPa gives porosity {reached:.4f}. "
+                    f"frictionless compaction to {p / 1e3:g} kPa gives porosity {reached:.4f} "
+                    f"({judged_where(smp)}). "
                     f"Raise sample.porosity (allowed range (0.26, 0.6)), widen the PSD or "
                     f"enlarge sample.D_chamber (walls loosen the packing near them).")
             # 3. restore the contact friction and re-equilibrate
