@@ -146,3 +146,6 @@ def test_packing_state_names_the_friction_its_compaction_stopped_at():
     assert packing.compaction_friction(stages[:2]) == 19.0
     assert packing.compaction_friction(None) is None
     assert packing.packing_state({"porosity": 0.41}) == {"packing_porosity": 0.41}
+    # a packing whose rounds judged the soil ahead of the tip says so, with its value
+    assert packing.packing_state({"porosity_judged": "tip", "judged_porosity": 0.4093}) == \
+        {"packing_porosity_judged": "tip", "packing_judged_porosity": 0.4093}

@@ -154,18 +154,22 @@ def compaction_friction(stages):
 def packing_state(attrs):
     """The packing's state a run file records beside its own (``packing_*`` attributes):
     porosity, coordination, steps, the friction its compaction stopped at, the refined
-    core's stress and the commit that made it, each where the packing file has it."""
+    core's stress, the porosity its friction rounds judged (box or tip, and its value) and
+    the commit that made it, each where the packing file has it."""
     out = {}
     for key, name in (("porosity", "packing_porosity"),
                       ("coordination_number", "packing_coordination"),
                       ("refined_core_stress", "packing_core_stress"),
-                      ("mean_stress", "packing_mean_stress")):
+                      ("mean_stress", "packing_mean_stress"),
+                      ("judged_porosity", "packing_judged_porosity")):
         if key in attrs:
             out[name] = float(np.asarray(attrs[key]).ravel()[0])
     if "steps" in attrs:
         out["packing_steps"] = int(np.asarray(attrs["steps"]).ravel()[0])
     if "git_commit" in attrs:
         out["packing_git_commit"] = str(attrs["git_commit"])
+    if "porosity_judged" in attrs:  # compaction.porosity_at: box or tip
+        out["packing_porosity_judged"] = str(attrs["porosity_judged"])
     phi = compaction_friction(attrs.get("compaction_stages"))
     if phi is not None:
         out["packing_compaction_friction_deg"] = phi
