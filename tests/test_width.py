@@ -100,6 +100,20 @@ def test_another_far_field_is_another_scene(tmp_path):
     assert len(farther) == 1 and ds["width_size_packings"].values[farther[0]] == 1
 
 
+def test_a_packing_compacted_to_the_tips_porosity_is_another_scene(tmp_path):
+    """compaction.porosity_at = tip (the run file's packing_porosity_judged) is another
+    compaction: not averaged with the box-judged runs of the same folder."""
+    runs = _series(tmp_path, 100.0, [100.0])
+    with xr.open_dataset(runs[1], engine="h5netcdf") as ds:
+        ds = ds.load()
+    ds.attrs["packing_porosity_judged"] = "tip"
+    store.write(ds, runs[1])
+    ds = width.width_dataset(runs)
+    assert ds.sizes["width_size"] == 2 and "width_check" not in ds.sizes
+    assert sorted(ds["width_run_porosity_judged"].values) == ["box", "tip"]
+    assert "(tip) |" in width.width_markdown(ds)
+
+
 def test_the_report_and_fig5_show_the_series(tmp_path):
     """analyse(widths=) puts the series in the sweep file; the report prints its section and
     draw_widths draws one marker per width, the converged width marked."""
@@ -115,7 +129,8 @@ def test_the_report_and_fig5_show_the_series(tmp_path):
     md = write_report(out, tmp_path / "figures", tmp_path / "report.md").read_text()
     assert "## Wider chambers: successive sizes" in md
     assert "**converged** at 20 D_root" in md
-    assert "| - / - | - |" in md  # no soil diagnostics in these files: shown as absent
+    # no soil diagnostics in these files: shown as absent; no judged porosity: the box's
+    assert "| - / - | - (box) |" in md
     fig, ax = plt.subplots()
     assert draw_widths(ax, ds, 6.8) == 2 and draw_widths(ax, ds, 2.6) == 0
     assert any("converged: 20" in t.get_text() for t in ax.texts)

@@ -52,7 +52,14 @@ def width_scene(r, cfg):
     refinement (the far field's grains), as one string."""
     key = {k: str(r.get(k, "")) for k in SCENE_KEYS}
     key["refinement"] = (cfg.get("sample") or {}).get("refinement")
+    key["porosity_judged"] = judged(r)
     return json.dumps(key, sort_keys=True)
+
+
+def judged(r):
+    """The porosity the run's packing was compacted to (compaction.porosity_at): box or tip;
+    box for run files from before the key (every packing then judged the box)."""
+    return str(r.get("packing_porosity_judged", "box"))
 
 
 def _far_field(r, cfg):
@@ -92,7 +99,8 @@ def width_runs(paths, rule=None):
             # compaction stopped at: what a width series must hold fixed
             soil_porosity_ahead=float(r.get("soil_porosity_ahead", math.nan)),
             soil_porosity_near=float(r.get("soil_porosity_near", math.nan)),
-            compaction_friction_deg=float(r.get("packing_compaction_friction_deg", math.nan))))
+            compaction_friction_deg=float(r.get("packing_compaction_friction_deg", math.nan)),
+            porosity_judged=judged(r)))
     keys = {}
     for row in rows:
         keys.setdefault(row["scene"], len(keys))
@@ -217,7 +225,7 @@ def width_markdown(ds):
             + f" | {float(s['common_pressure']) / 1e6:.4g} |")
     lines += ["", "| series | run | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
               "from) | travel [D_root] | largest overlap [R] | soil ahead of the tip, porosity "
-              "within 0.5 / 1 D_root | compaction's friction [deg] |",
+              "within 0.5 / 1 D_root | compaction's friction [deg] (porosity judged) |",
               "|---|---|---|---|---|---|---|---|---|"]
     for r in _rows(ds, "width_run"):
         val = (f"{float(r['pressure']) / 1e6:.4g} +/- {float(r['sem']) / 1e6:.2g} "
@@ -227,7 +235,7 @@ def width_markdown(ds):
         lines.append(f"| {r['series']} | {r['file']} | {float(r['width_D_root']):g} | {int(r['seed'])} | {val} | "
                      f"{float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} | "
                      f"{_num(r['soil_porosity_ahead'], '.3f')} / {_num(r['soil_porosity_near'], '.3f')} | "
-                     f"{_num(r['compaction_friction_deg'], '.2f')} |")
+                     f"{_num(r['compaction_friction_deg'], '.2f')} ({r['porosity_judged']}) |")
     checks = _rows(ds, "width_check")
     if checks:
         series = {int(s["group"]): str(s["series"]) for s in _rows(ds, "width_size")}
