@@ -411,3 +411,110 @@ def test_paired_difference_cancels_the_packings_fluctuation(tmp_path):
     # the same two runs without their files: the independent sigma (~28 %) fails the 10 %
     bare = [dict(r, path="") for r in (a, b)]
     assert not convergence(bare, study)["growth"]["checks"][0]["converged"]
+
+
+def test_seed_ensemble_plans_more_packings_of_the_series_kind():
+    """ensemble {seeds, modes, walls}: one run per series width, seed, mode and wall, with
+    the series' R_ref and compaction; a packing already planned (the refinement test's
+    unrefined seed 1 at its width) is not planned twice; a width outside the series is an
+    error naming the key."""
+    from rootsweep import plan
+    study = dict(ratio=0.1, unit="d50", tip_depth=5, widths=[10, 20, 40], seeds=[0],
+                 refine_from=40, rref=5, compaction="growth",
+                 refinement_test=dict(width=20, rref=[5], seeds=[0, 1], compaction="growth"),
+                 ensemble=dict(seeds=[1, 2], modes=["growth"], walls=["lateral_servo"]))
+    rows = plan.study_runs(study, ["growth", "push"], ["fixed", "lateral_servo"])
+    ens = [r for r in rows if r["role"] == "ensemble"]
+    assert len({r["path"] for r in rows}) == len(rows)
+    # 3 widths x 2 seeds, less seed 1 at 20 D50 (the refinement test's, same kind)
+    assert sorted((r["width"], r["seed"]) for r in ens) == \
+        [(10, 1), (10, 2), (20, 2), (40, 1), (40, 2)]
+    assert {(r["mode"], r["walls"], r["comp"]) for r in ens} == {("growth", "lateral_servo",
+                                                                  "growth")}
+    assert {r["rref"] for r in ens if r["width"] == 40} == {5.0}
+    assert {r["rref"] for r in ens if r["width"] < 40} == {None}
+    with pytest.raises(ValueError, match="ensemble.widths"):
+        plan.study_runs(dict(study, ensemble=dict(seeds=[1], widths=[30])), ["growth"],
+                        ["lateral_servo"])
+
+
+def test_seed_ensemble_pools_the_packing_spread_and_judges_successive_widths():
+    """Two packings a width: 10 D50 at 9 and 11 MPa, 20 D50 at 10.1 and 9.9 (the series'
+    seed 0 and the ensemble's seed 1; push and an unrefined 40 D50 run are not of the
+    series' kind). Pooled SD sqrt((2 + 0.02) / 2) = 1.005 MPa, sigma of each width's mean
+    1.005 / sqrt(2); 10 -> 20: d = 0, sigma_d = 1.005 / 10 = 10 %: apart (the spread, not the
+    runs' SEM, decides). With 10.05 and 9.95 at 10 D50 the pooled SD is 0.11 MPa, sigma_d 1.1 %: converged."""
+    from rootsweep.analysis.chamber import ensemble_test
+    study = dict(ratio=0.1, unit="d50", tip_depth=5, widths=[10, 20, 40], seeds=[0],
+                 refine_from=40, rref=5, compaction="walls", modes=["growth", "push"],
+                 walls=["lateral_servo"],
+                 ensemble=dict(seeds=[1], modes=["growth"], walls=["lateral_servo"],
+                               widths=[10, 20]))
+
+    def rows(a, b):
+        out = [_row("lateral_servo", 10, a, rref=math.nan),
+               _row("lateral_servo", 10, b, rref=math.nan, seed=1),
+               _row("lateral_servo", 20, 10.1e6, rref=math.nan),
+               _row("lateral_servo", 20, 9.9e6, rref=math.nan, seed=1),
+               _row("lateral_servo", 20, 30e6, rref=math.nan, mode="push"),
+               _row("lateral_servo", 40, 99e6, rref=math.nan)]
+        for r in out:
+            r["D_chamber_per_d50"] = r["width"]
+        return out
+    sizes, checks = ensemble_test(rows(9e6, 11e6), study)
+    assert [(s["width"], s["packings"], s["seeds"]) for s in sizes] == \
+        [(10.0, 2, "0 1"), (20.0, 2, "0 1")]
+    sd = math.sqrt((2e12 + 0.02e12) / 2)
+    assert sizes[0]["packing_sd"] == pytest.approx(sd, rel=1e-9)
+    assert sizes[0]["sigma"] == pytest.approx(sd / math.sqrt(2), rel=1e-9)
+    assert sizes[0]["sigma_from"] == "packing spread"
+    assert len(checks) == 1 and checks[0]["rel_diff"] == pytest.approx(0.0, abs=1e-12)
+    assert checks[0]["rel_diff_sigma"] == pytest.approx(sd / 10e6, rel=1e-9)
+    assert not checks[0]["converged"] and checks[0]["series"] == "growth, lateral_servo"
+    sizes, checks = ensemble_test(rows(10.05e6, 9.95e6), study)
+    assert checks[0]["converged"]
+    assert ensemble_test(rows(9e6, 11e6), dict(study, ensemble=None)) == ([], [])
+
+
+def test_seed_ensemble_from_run_files_to_the_table_and_the_sweep_file(tmp_path):
+    """Synthetic run files of a study with an ensemble (seed 1, side walls) -> chamber_dataset
+    carries the per-width ensemble (dims ens, enscheck), its markdown table, and the sweep
+    file's copy of the study reads it back."""
+    from synthetic_results import write_run
+    from rootsweep import plan, store
+    from rootsweep.analysis import summary
+    from rootsweep.analysis.chamber import chamber_dataset, ensemble_markdown
+    from rootsweep.plots.chamber import from_sweep
+    study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5], seeds=[0],
+                 walls=["fixed", "lateral_servo"], modes=["growth"],
+                 ensemble=dict(seeds=[1], walls=["lateral_servo"]))
+    area = math.pi * 6.8e-3 ** 2 / 4
+    force = {("fixed", 2, 0): 9e6, ("fixed", 5, 0): 10.4e6, ("lateral_servo", 2, 0): 9.0e6,
+             ("lateral_servo", 2, 1): 9.4e6, ("lateral_servo", 5, 0): 9.8e6,
+             ("lateral_servo", 5, 1): 9.6e6}
+    paths = []
+    for r in plan.study_runs(study, study["modes"], study["walls"]):
+        p = tmp_path / r["path"]
+        p.parent.mkdir(parents=True, exist_ok=True)
+        f = force[(r["walls"], r["width"], r["seed"])] * area
+        write_run(p, "growth", 6.8, f, sem_force=0.002 * f, D_chamber=r["width"] * 6.8e-3,
+                  run_seed=r["seed"])
+        paths.append(p)
+    assert len(paths) == 6
+    ds = chamber_dataset(paths, study)
+    assert ds.sizes["ens"] == 2 and ds.sizes["enscheck"] == 1
+    assert list(ds["ens_seeds"].values) == ["0 1", "0 1"]
+    p2, p5 = (float(x) for x in ds["ens_pressure"].values)
+    assert p2 == pytest.approx(9.2e6, rel=2e-3) and p5 == pytest.approx(9.7e6, rel=2e-3)
+    md = ensemble_markdown(ds)
+    assert "packing spread" in md and "2 -> 5" in md
+    store.write(ds, tmp_path / "chamber.h5")
+    summary.analyse([paths[0]], None, None, tmp_path / "sweep.h5",
+                    chamber_study=[tmp_path / "chamber.h5"])
+    back = from_sweep(store.read(tmp_path / "sweep.h5"))
+    assert back.sizes["ens"] == 2
+    assert float(back["ens_pressure"].values[1]) == pytest.approx(p5, rel=1e-12)
+    from rootsweep.report import write_report
+    md = write_report(tmp_path / "sweep.h5", tmp_path / "figures",
+                      tmp_path / "report.md").read_text()
+    assert "## The chamber study's seed ensembles" in md and "| growth, lateral_servo | 5 |" in md

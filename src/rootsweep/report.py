@@ -474,6 +474,20 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   f"{float(a.get('width_tol', 0.05)):.0%} of the wider one with the 95 % "
                   "interval included (the chamber study's successive-size rule).", "",
                   wtable.rstrip("\n")]
+    etables = []
+    from .analysis.chamber import ensemble_markdown
+    from .plots.chamber import studies_from_sweep
+    for cds in studies_from_sweep(ds):
+        t = ensemble_markdown(cds)
+        if t:
+            etables += ["", f"D_root/D50 = {float(cds.attrs.get('ratio', math.nan)):g}:", "",
+                        t.rstrip("\n")]
+    if etables:
+        parts += ["", "## The chamber study's seed ensembles", "",
+                  "More packings of the width series' kind at each width (`ensemble` in "
+                  "`chamber_study`; analysis/chamber.py `ensemble_test`): each width's mean "
+                  "over its packings, its sigma the pooled packing spread over sqrt(n), and "
+                  "the successive-size rule on those means."] + etables
     parts += ["", "## Figures", ""]
     names = dict(FIGURE_NAMES, speed_vs_error="speed_vs_error.png")
     missing = []

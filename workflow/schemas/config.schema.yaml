@@ -167,6 +167,16 @@ properties:
                 seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
                 compaction: {type: string, enum: [walls, growth], default: walls, description: "the compaction of the test's unrefined seeds and its rref packings"}
               required: [width, rref, seeds]
+            ensemble:
+              type: object
+              additionalProperties: false
+              description: "more packings of the width series' kind (its R_ref and compaction) at each width, so that each width's mean carries the packing spread (analysis.chamber.ensemble_test)"
+              properties:
+                seeds: {type: array, minItems: 1, items: {type: integer, minimum: 0}}
+                widths: {type: array, minItems: 1, items: {type: number, exclusiveMinimum: 1}, description: "widths of the series (default all)"}
+                modes: {type: array, minItems: 1, items: {type: string, enum: [growth, push]}}
+                walls: {type: array, minItems: 1, items: {type: string, enum: [fixed, lateral_servo, servo]}}
+              required: [seeds]
           required: [ratio, unit, tip_depth, widths]
     required: [walls, modes, refinement, studies]
   analysis:

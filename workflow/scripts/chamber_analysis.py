@@ -5,7 +5,8 @@ sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:
     from rootsweep import store
     from rootsweep.analysis.chamber import (chamber_dataset, checks_markdown,
-                                            protocol_markdown, refinement_markdown,
+                                            ensemble_markdown, protocol_markdown,
+                                            refinement_markdown,
                                             series_markdown, vertical_markdown)
     from rootsweep.analysis.steady_state import SteadyRule
     from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, fig_chamber_depth
@@ -24,6 +25,7 @@ with logged(sm) as log:
                         ("convergence checks", checks_markdown(ds)),
                         ("refinement test", refinement_markdown(ds)),
                         ("protocol test", protocol_markdown(ds)),
-                        ("vertical test", vertical_markdown(ds))):
+                        ("vertical test", vertical_markdown(ds)),
+                        ("seed ensemble", ensemble_markdown(ds))):
         if table:
             log.info("%s:\n%s", name, table)

@@ -291,6 +291,46 @@ def vertical_test(rows, study):
     return out
 
 
+def ensemble_test(rows, study, successive_tol=0.05):
+    """The seed ensemble (``ensemble``): per (mode, walls) of the ensemble and series width,
+    every packing of the series' kind (its R_ref and compaction, any seed: the series'
+    seed 0, the ensemble's, a refinement-test packing of the same kind), the mean of their
+    steady means and its sigma, the pooled packing spread / sqrt(n) (``analysis.width``'s
+    rule, the run SEM where no width has two steady packings), and the successive-size
+    verdict on those means (every packing at both widths steady). Returns (sizes, checks)."""
+    from .width import width_checks, width_sizes
+    e = study.get("ensemble") or {}
+    if not e:
+        return [], []
+    widths = [float(w) for w in e.get("widths", study["widths"])]
+    pairs = [(m, b) for m in e.get("modes", study["modes"]) for b in e.get("walls", study["walls"])]
+    picked = []
+    for g, (mode, walls) in enumerate(pairs):
+        for w in widths:
+            rref, comp = series_rref(study, w), series_comp(study, w)
+            for r in rows:
+                same_ref = (math.isnan(r["rref"]) and rref is None) or r["rref"] == rref
+                if (r["mode"], r["walls"], r["width"]) == (mode, walls, w) and same_ref \
+                        and r["comp"] == comp and math.isnan(r["bottom"]):
+                    picked.append(dict(
+                        group=g, series=f"{mode}, {walls}", mode=mode, ratio=float(study["ratio"]),
+                        walls=walls, far_field_D50=math.nan, width_D_root=w,
+                        width_D50=r["D_chamber_per_d50"], steady=r["steady"],
+                        pressure=r["steady_mean_pressure"], sem=r["steady_sem_pressure"],
+                        common_pressure=r["window_mean_pressure"], particles=r["grains"],
+                        seed=r["seed"]))
+    sizes = width_sizes(picked)
+    for s in sizes:
+        s["width"] = s.pop("width_D_root")
+        s.pop("far_field_D50")
+        s["seeds"] = " ".join(str(p["seed"]) for p in picked
+                              if p["group"] == s["group"] and p["width_D_root"] == s["width"])
+    checks = width_checks([dict(s, width_D_root=s["width"]) for s in sizes], successive_tol)
+    for c in checks:
+        c["series"] = pairs[c["group"]][0] + ", " + pairs[c["group"]][1]
+    return sizes, checks
+
+
 def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.05):
     """The study's table (dimension run), its refinement test (dimension ref) and its
     convergence checks (dimension check), with the converged width per mode as attrs."""
@@ -305,6 +345,7 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
     ref = refinement_test(rows, study)
     proto = protocol_test(rows, study)
     vert = vertical_test(rows, study)
+    ens, ens_checks = ensemble_test(rows, study, successive_tol)
     data = {k: ("run", np.array([r[k] for r in rows])) for k in rows[0]}
     units = {"width": "D_root" if rows[0]["unit"] == "root" else "D50", "rref": "same as width",
              "steady_mean_pressure": "Pa", "steady_sem_pressure": "Pa",
@@ -328,6 +369,11 @@ def chamber_dataset(paths, study, rule=None, bracket_tol=0.10, successive_tol=0.
         for k in vert[0]:
             ds[f"vert_{k}"] = ("vert", np.array([r[k] for r in vert]),
                                {"units": "Pa" if k.endswith("pressure") else "1"})
+    for dim, table in (("ens", ens), ("enscheck", ens_checks)):
+        for k in (table[0] if table else []):
+            ds[f"{dim}_{k}"] = (dim, np.array([r[k] for r in table]),
+                                {"units": "Pa" if k in ("pressure", "sigma", "packing_sd",
+                                                        "common_pressure") else "1"})
     ds.attrs.update(ratio=float(study["ratio"]), unit=study.get("unit", "root"),
                     tip_depth=float(study["tip_depth"]), bracket_tol=bracket_tol,
                     successive_tol=successive_tol,
@@ -438,6 +484,43 @@ def checks_markdown(ds):
         ("difference (independent; bracket: first - second walls)", pct("check_rel_diff")),
         ("difference (paired, same packing)", pct("check_paired_rel_diff")),
         ("converged", lambda i: "**yes**" if bool(ds.check_converged[i]) else "no")])
+
+
+def ensemble_markdown(ds):
+    """The seed ensemble per width (mean of the packings' steady means, its sigma) and the
+    successive-size verdicts on those means, as markdown (empty without an ensemble)."""
+    if "ens_width" not in ds:
+        return ""
+    unit = _unit(ds)
+    lines = [f"| series | width [{unit}] | grains | packings (steady) | seeds | mean of the "
+             "steady means [MPa] | sigma | packing SD [MPa] | equal-depth window mean [MPa] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for i in range(ds.sizes["ens"]):
+        p, sg, sd = (float(ds[k].values[i]) for k in ("ens_pressure", "ens_sigma",
+                                                        "ens_packing_sd"))
+        lines.append(
+            f"| {ds.ens_series.values[i]} | {float(ds.ens_width.values[i]):g} | "
+            f"{int(ds.ens_particles.values[i]):,} | {int(ds.ens_packings.values[i])} "
+            f"({int(ds.ens_steady_packings.values[i])}) | {ds.ens_seeds.values[i]} | "
+            + (f"{p / 1e6:.4g}" if np.isfinite(p) else "-") + " | "
+            + (f"{sg / 1e6:.2g} ({ds.ens_sigma_from.values[i]})" if np.isfinite(sg) else "-")
+            + " | " + (f"{sd / 1e6:.3g}" if np.isfinite(sd) else "-")
+            + f" | {float(ds.ens_common_pressure.values[i]) / 1e6:.4g} |")
+    if "enscheck_width" in ds:
+        tol = float(ds.attrs.get("successive_tol", 0.05))
+        lines += ["", f"| series | widths [{unit}] | narrower - wider, over the wider | verdict |",
+                  "|---|---|---|---|"]
+        for i in range(ds.sizes["enscheck"]):
+            d = float(ds.enscheck_rel_diff.values[i])
+            diff = (f"{d:+.1%} +/- {float(ds.enscheck_rel_diff_sigma.values[i]):.1%} "
+                    f"({ds.enscheck_sigma_from.values[i]})" if np.isfinite(d) else "-")
+            verdict = ("**converged**" if bool(ds.enscheck_converged.values[i]) else
+                       "not every packing steady" if not bool(ds.enscheck_every_steady.values[i])
+                       else f"apart by more than {tol:.0%} with the 95 % interval")
+            lines.append(f"| {ds.enscheck_series.values[i]} | "
+                         f"{float(ds.enscheck_width.values[i]):g} -> "
+                         f"{float(ds.enscheck_width_to.values[i]):g} | {diff} | {verdict} |")
+    return "\n".join(lines)
 
 
 def _steady_pair(ds, i):

@@ -167,12 +167,13 @@ def study_prefix(k):
 
 def attach_chamber_study(ds, attrs, path, k=0):
     """ds with the k-th chamber study's per-run table (the analysis file at `path`) as
-    <prefix>* on dim <prefix>run, its verdict and settings into attrs as <prefix>*
+    <prefix>* on dim <prefix>run (its seed ensemble on <prefix>ens, <prefix>enscheck), its verdict and settings into attrs as <prefix>*
     (study_prefix(k); Fig. 5a and the panels after it)."""
     pre = study_prefix(k)
     cds = store.read(path)
-    keep = {f"{pre}{v}": cds[v].rename(run=f"{pre}run") for v in cds.data_vars
-            if cds[v].dims == ("run",)}
+    # the per-run table and the seed ensemble's (dims ens, enscheck: analysis.chamber)
+    keep = {f"{pre}{v}": cds[v].rename({cds[v].dims[0]: f"{pre}{cds[v].dims[0]}"})
+            for v in cds.data_vars if cds[v].dims in (("run",), ("ens",), ("enscheck",))}
     ds = xr.merge([ds, xr.Dataset(keep)], combine_attrs="override")
     for key, val in cds.attrs.items():
         if key.startswith("converged_width_") or key in ("ratio", "unit", "tip_depth",

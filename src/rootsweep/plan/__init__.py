@@ -5,11 +5,11 @@ their names for the rules."""
 
 from .chamber import (COMPACTIONS, UNITS, other_comp, packing_path, parse_rref, parse_top,
                       refusal, rref_token, run_path, series_comp, series_rref, study_runs,
-                      study_sample, tag, top_token, vertical_cases)
+                      study_sample, tag, top_token, vertical_cases, ensemble_cases)
 from .sweep import (LEVER_TOKEN, STEP_KIND, STEP_TOKEN, SweepPlan, sector_for,
                     tip_depth_for)
 
 __all__ = ["COMPACTIONS", "UNITS", "other_comp", "packing_path", "parse_rref", "parse_top",
            "refusal", "rref_token", "run_path", "series_comp", "series_rref", "study_runs",
-           "study_sample", "tag", "top_token", "vertical_cases", "LEVER_TOKEN", "STEP_KIND",
+           "study_sample", "tag", "top_token", "vertical_cases", "ensemble_cases", "LEVER_TOKEN", "STEP_KIND",
            "STEP_TOKEN", "SweepPlan", "sector_for", "tip_depth_for"]

@@ -101,6 +101,7 @@ def study_runs(study, modes, walls):
     (role "refinement": growth, both boundaries, the unrefined seeds and each R_ref at one
     width, compacted by ``refinement_test.compaction`` (default: the wall servo); its
     ``growth_rref`` entries by radius growth) and the
+    seed ensemble (role "ensemble": ``ensemble_cases``, more packings of the series' kind) and the
     protocol test (role "protocol": at each of ``protocol_widths`` the series' runs on
     packings of the other compaction protocol) and the vertical test (role "vertical": at
     each of ``vertical_test.widths`` the series' runs in a slab with ``bottom`` of soil left below
@@ -139,12 +140,31 @@ def study_runs(study, modes, walls):
             for b in walls:
                 add("protocol", m, b, w, series_rref(study, w), 0,
                     other_comp(series_comp(study, w)))
+    for w, seed, m, b in ensemble_cases(study, modes, walls):
+        add("ensemble", m, b, w, series_rref(study, w), seed, series_comp(study, w))
     for w, bottom, vmodes, vwalls in vertical_cases(study, modes, walls):
         for m in vmodes:
             for b in vwalls:
                 add("vertical", m, b, w, series_rref(study, w), 0, series_comp(study, w),
                     bottom)
     return rows
+
+
+def ensemble_cases(study, modes, walls):
+    """The seed ensemble's runs as (width, seed, mode, walls): ``ensemble`` {seeds, widths
+    (default the series'), modes, walls (default the study's)}: more packings of the width
+    series' kind (its R_ref and compaction) at each width, so that each width's mean
+    carries the packing-to-packing spread (analysis.chamber.ensemble_test)."""
+    e = study.get("ensemble") or {}
+    if not e:
+        return []
+    bad = [w for w in e.get("widths", study["widths"]) if float(w) not in
+           {float(x) for x in study["widths"]}]
+    if bad:
+        raise ValueError(f"chamber_study: ensemble.widths {bad} are not in the study's widths "
+                         f"{study['widths']} (the ensemble adds packings to the width series)")
+    return [(float(w), int(k), m, b) for w in e.get("widths", study["widths"])
+            for k in e["seeds"] for m in e.get("modes", modes) for b in e.get("walls", walls)]
 
 
 def vertical_cases(study, modes, walls):

@@ -56,11 +56,13 @@ def from_sweep(sweep, k=0):
     """The k-th chamber-study table stored in a sweep file (<prefix>* on dim <prefix>run,
     attrs <prefix>*; analysis.summary.study_prefix) as the analysis file's Dataset, or None."""
     pre = "chamber_" if k == 0 else f"chamber{k}_"
-    names = [v for v in sweep.data_vars if v.startswith(pre)
-             and sweep[v].dims == (f"{pre}run",)]
-    if not names:
+    dims = {f"{pre}{d}": d for d in ("run", "ens", "enscheck")}  # the seed ensemble's too
+    names = [v for v in sweep.data_vars if v.startswith(pre) and len(sweep[v].dims) == 1
+             and sweep[v].dims[0] in dims]
+    if not any(sweep[v].dims == (f"{pre}run",) for v in names):
         return None
-    ds = xr.Dataset({v[len(pre):]: sweep[v].rename({f"{pre}run": "run"}) for v in names})
+    ds = xr.Dataset({v[len(pre):]: sweep[v].rename({sweep[v].dims[0]: dims[sweep[v].dims[0]]})
+                     for v in names})
     ds.attrs = {a[len(pre):]: v for a, v in sweep.attrs.items() if a.startswith(pre)}
     return ds
 
