@@ -71,8 +71,9 @@ def test_a_compaction_judging_the_tip_stops_when_the_soil_ahead_of_it_is_at_the_
     """Near the intruder the grains pack denser than in the box (its walls loosen theirs):
     measured on this 331-grain chamber, judged by the box the friction falls to 0 and
     leaves the tip's soil at 0.381 for a box at 0.454; judged at the tip the rounds stop at
-    9.6 deg with the tip's soil at 0.445 and the box at 0.509. What must hold: the rounds
-    stop at the first friction whose tip soil is at or below the target (the round before
+    9.6 deg, after the first chunk at it, with the tip's soil at 0.447 and the box at 0.510
+    (one round of three chunks: 0.445, 0.509). What must hold: the rounds
+    stop at the first chunk whose tip soil is at or below the target (every chunk before
     was above it), the box then looser than the target (so a box-judged compaction would
     have gone on), and the packing's soil ahead of the tip within porosity_tol of the
     target."""
@@ -90,10 +91,10 @@ def test_a_compaction_judging_the_tip_stops_when_the_soil_ahead_of_it_is_at_the_
     assert dg.porosity(s) > smp["porosity"] + 0.02
     lowered = [st for st in info["stages"] if st[0] == "lower friction"]
     assert lowered and lowered[-1][1] > 1.0  # stopped well before frictionless
-    # the rounds were judged by the tip's soil: above target at every friction but the last
-    last = lowered[-1][1]
-    before = [p for stage, p, _ in rounds if f"{last:.2f} deg" not in stage]
-    assert all(p > smp["porosity"] for p in before[-3:])
+    # judged by the tip's soil after every chunk: above the target at every chunk but the
+    # last one of the rounds (which stop there, not at the round's end)
+    assert rounds[-1][1] <= smp["porosity"]
+    assert all(p > smp["porosity"] for _, p, _ in rounds[:-1])
 
 
 def test_tip_judging_names_the_region_when_the_target_is_out_of_reach():

@@ -526,6 +526,14 @@ class Compaction:
                 s.law = dataclasses.replace(s.law, phi_c_deg=st["phi"])
             self._chunk(s, f"friction lowered to {st['phi']:.2f} deg")
             st["k"] += 1
+            if not judges_box(smp) and not judged_porosity(s, smp) > target:
+                # judged at the tip: stop at the first chunk that reaches the target, not at
+                # the round's end (measured at 6.8, seed 0: the soil within 1 D_root of the
+                # tip went from above 0.41 to 0.398 within one round of 3,000 steps at
+                # 0.094 deg, the box from 0.414 to 0.407)
+                self.stages.append(("lower friction", st["phi"], s.steps, dg.porosity(s)))
+                st["stage"], st["k"] = "check", 0
+                return
             if st["k"] >= round_chunks(smp):
                 self.stages.append(("lower friction", st["phi"], s.steps, dg.porosity(s)))
                 st["k"] = 0
