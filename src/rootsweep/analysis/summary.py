@@ -167,8 +167,9 @@ def study_prefix(k):
 
 def attach_chamber_study(ds, attrs, path, k=0):
     """ds with the k-th chamber study's per-run table (the analysis file at `path`) as
-    <prefix>* on dim <prefix>run (its seed ensemble on <prefix>ens, <prefix>enscheck), its verdict and settings into attrs as <prefix>*
-    (study_prefix(k); Fig. 5a and the panels after it)."""
+    <prefix>* on dim <prefix>run (its seed ensemble on <prefix>ens, <prefix>enscheck), its
+    verdict and settings into attrs as <prefix>* (study_prefix(k); Fig. 5a and the panels
+    after it)."""
     pre = study_prefix(k)
     cds = store.read(path)
     # the per-run table and the seed ensemble's (dims ens, enscheck: analysis.chamber)
