@@ -119,11 +119,11 @@ chamber_study:
       # the refinement error at 20 D50: R_ref = 5 D50 against two unrefined packings, all
       # compacted by growth (the series' protocol)
       refinement_test: {width: 20, rref: [5], seeds: [0, 1], compaction: growth}
-      # the seed ensemble: a second packing of the series' kind (growth, side walls) at 10
-      # and 40 D50 (20 D50's is the refinement test's unrefined seed 1), so that each width
-      # carries the packing spread (analysis.chamber.ensemble_test); 136 D50 (18 min a
-      # packing with its run) is the next to add
-      ensemble: {seeds: [1], modes: [growth], walls: [lateral_servo], widths: [10, 20, 40]}
+      # the seed ensemble: a second packing of the series' kind (growth, side walls) at 10,
+      # 40 and 136 D50 (20 D50's is the refinement test's unrefined seed 1), so that each
+      # width carries the packing spread (analysis.chamber.ensemble_test; 136 D50: 16.5 min a
+      # packing with its run on 2 cores)
+      ensemble: {seeds: [1], modes: [growth], walls: [lateral_servo], widths: [10, 20, 40, 136]}
 analysis:
   force_ratios: [0.03, 6.8]
   # Fig. 5 (a) and (c) and the report draw on the stored chamber studies (`snakemake -j2
