@@ -483,7 +483,7 @@ def test_seed_ensemble_from_run_files_to_the_table_and_the_sweep_file(tmp_path):
     from synthetic_results import write_run
     from rootsweep import plan, store
     from rootsweep.analysis import summary
-    from rootsweep.analysis.chamber import chamber_dataset, ensemble_markdown
+    from rootsweep.analysis.chamber import chamber_dataset, ensemble_markdown, study_tables
     from rootsweep.plots.chamber import from_sweep
     study = dict(ratio=6.8, unit="root", tip_depth=1.5, widths=[2, 5], seeds=[0],
                  walls=["fixed", "lateral_servo"], modes=["growth"],
@@ -508,6 +508,10 @@ def test_seed_ensemble_from_run_files_to_the_table_and_the_sweep_file(tmp_path):
     assert p2 == pytest.approx(9.2e6, rel=2e-3) and p5 == pytest.approx(9.7e6, rel=2e-3)
     md = ensemble_markdown(ds)
     assert "packing spread" in md and "2 -> 5" in md
+    # the analysis log's tables (chamber_analysis.py): the ensemble's among them, empty ones out
+    names = [n for n, _ in study_tables(ds)]
+    assert names[0] == "width series" and names[-1] == "seed ensemble"
+    assert "protocol test" not in names and dict(study_tables(ds))["seed ensemble"] == md
     store.write(ds, tmp_path / "chamber.h5")
     summary.analyse([paths[0]], None, None, tmp_path / "sweep.h5",
                     chamber_study=[tmp_path / "chamber.h5"])

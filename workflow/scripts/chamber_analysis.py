@@ -4,10 +4,7 @@ from rootsweep.workflow import as_list, logged, named
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 with logged(sm) as log:
     from rootsweep import store
-    from rootsweep.analysis.chamber import (chamber_dataset, checks_markdown,
-                                            ensemble_markdown, protocol_markdown,
-                                            refinement_markdown,
-                                            series_markdown, vertical_markdown)
+    from rootsweep.analysis.chamber import chamber_dataset, study_tables
     from rootsweep.analysis.steady_state import SteadyRule
     from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, fig_chamber_depth
 
@@ -21,11 +18,5 @@ with logged(sm) as log:
     log.info("wrote %s: %d runs, %d steady; converged width %s",
              sm.output.analysis, ds.sizes["run"], int(ds["steady"].sum()),
              {k: v for k, v in ds.attrs.items() if k.startswith("converged_width")})
-    for name, table in (("width series", series_markdown(ds)),
-                        ("convergence checks", checks_markdown(ds)),
-                        ("refinement test", refinement_markdown(ds)),
-                        ("protocol test", protocol_markdown(ds)),
-                        ("vertical test", vertical_markdown(ds)),
-                        ("seed ensemble", ensemble_markdown(ds))):
-        if table:
-            log.info("%s:\n%s", name, table)
+    for name, table in study_tables(ds):
+        log.info("%s:\n%s", name, table)

@@ -11,9 +11,7 @@ from pathlib import Path
 import yaml
 
 from rootsweep import plan, store
-from rootsweep.analysis.chamber import (chamber_dataset, checks_markdown, ensemble_markdown,
-                                        protocol_markdown, refinement_markdown,
-                                        series_markdown, vertical_markdown)
+from rootsweep.analysis.chamber import chamber_dataset, study_tables
 from rootsweep.analysis.steady_state import SteadyRule
 from rootsweep.plots.chamber import fig_chamber, fig_chamber_curves, fig_chamber_depth
 from rootsweep.workflow import exact
@@ -37,11 +35,5 @@ fig_chamber_curves(ds, str(here / f"fig_chamber_curves_ratio~{ratio}.png"))
 fig_chamber_depth(ds, str(here / f"fig_chamber_depth_ratio~{ratio}.png"))
 print(f"# reanalyse.py {ratio}: {len(paths)} committed runs, {int(ds['steady'].sum())} steady; "
       f"converged width {dict((k, v) for k, v in ds.attrs.items() if k.startswith('converged_width'))}")
-for name, table in (("width series", series_markdown(ds)),
-                    ("convergence checks", checks_markdown(ds)),
-                    ("refinement test", refinement_markdown(ds)),
-                    ("protocol test", protocol_markdown(ds)),
-                    ("vertical test", vertical_markdown(ds)),
-                    ("seed ensemble", ensemble_markdown(ds))):
-    if table:
-        print(f"{name}:\n{table}")
+for name, table in study_tables(ds):
+    print(f"{name}:\n{table}")

@@ -568,3 +568,13 @@ def series_markdown(ds):
                 row.append(c)
         lines.append(f"| {w:g} | {grains[w]:,} | " + " | ".join(row) + " |")
     return "\n".join(lines)
+
+
+def study_tables(ds):
+    """The study's markdown tables that have rows, as (name, table) pairs in the order the
+    analysis log prints them (workflow/scripts/chamber_analysis.py)."""
+    tables = (("width series", series_markdown(ds)), ("convergence checks", checks_markdown(ds)),
+              ("refinement test", refinement_markdown(ds)),
+              ("protocol test", protocol_markdown(ds)), ("vertical test", vertical_markdown(ds)),
+              ("seed ensemble", ensemble_markdown(ds)))
+    return [(name, table) for name, table in tables if table]
