@@ -153,8 +153,11 @@ analysis:
   # folder a compaction protocol (the profile's friction rounds; grown at 3.31 deg).
   # Measured: at equal soil ahead of the tip (0.380 / 0.381) 40 D_root is +15.7 % above
   # 20 D_root (19.65 against 16.99 MPa): 20 D_root is not converged at 6.8 (README,
-  # "Beyond the paper's chamber")
-  stored_widths: [docs/reproduction/widths/rounds, docs/reproduction/widths/low_friction]
+  # "Beyond the paper's chamber"). tip/p039: judged at the tip with the paper's 0.39
+  # (compaction.porosity_at: tip; soil 0.387 / 0.388 within 1 D_root at both widths): 40
+  # D_root +5.2 % above 20 D_root (15.38 against 14.62 MPa, one packing each)
+  stored_widths: [docs/reproduction/widths/rounds, docs/reproduction/widths/low_friction,
+                  docs/reproduction/widths/tip/p039]
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:
