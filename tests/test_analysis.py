@@ -214,6 +214,25 @@ def test_collect_ensemble_over_seeds_and_foreign_files(tmp_path):
         collect([a, pk])
 
 
+def test_collect_tests_an_ensemble_on_its_mean_curve(tmp_path):
+    """Three steady packings at one ratio: the entry carries the ensemble test of their mean
+    curve (flat here: steady, trend ~0); an entry of one packing has none (NaN)."""
+    runs = [write_run(tmp_path / f"s{k}.h5", "growth", 0.1, 1.0 + 0.1 * k, run_seed=k, seed=k)
+            for k in range(3)]
+    one = write_run(tmp_path / "one.h5", "growth", 6.8, 3.0)
+    ds = collect(runs + [one])
+    g = ds.sel(ratio=0.1, mode="growth")
+    assert float(g["ensemble_steady"]) == 1.0
+    assert abs(float(g["ensemble_trend"])) < float(g["ensemble_trend_ci"]) < 0.1
+    assert float(g["ensemble_window"]) > 0.0
+    assert np.isnan(float(ds["ensemble_trend"].sel(ratio=6.8, mode="growth")))
+    assert np.isnan(float(ds["ensemble_steady"].sel(ratio=6.8, mode="growth")))
+    from rootsweep.report import ensemble_rows
+    (row,) = ensemble_rows(ds)  # one row: the entry with an ensemble
+    assert row[:3] == ("0.1", "growth", "3") and row[5].startswith("steady, p = ")
+    assert row[6].count("%") == 1 and len(row[6].split(",")) == 3  # the three runs' own
+
+
 def test_unsteady_runs_stay_out_of_the_table(tmp_path):
     """A run whose plateau still rises by 60 % fails the test ('trend'): listed per run, but
     the (ratio, mode) entry rests on the steady run only, or is NaN when none passed."""

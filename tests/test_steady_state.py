@@ -154,6 +154,66 @@ def test_trend_ci_covers_the_true_ramp_95_percent_of_the_time():
     assert 0.93 <= covered / 1000 <= 0.97
 
 
+from rootsweep.analysis.steady_state import (  # noqa: E402
+    ensemble_steady_test, ensemble_trend_test)
+
+
+def _ensemble(n, rng, ramp=0.0, noise=0.5, records=400, travel=15 * D50):
+    """n packings' pressure-like series over one travel (AR(1) noise, phi 0.9, of relative
+    std `noise`), all sharing a linear ramp of relative size `ramp`."""
+    return [_series(records, travel, rng, ramp=ramp, phi=0.9, noise=noise) for _ in range(n)]
+
+
+def test_ensemble_resolution_shrinks_as_one_over_sqrt_packings():
+    """The ensemble test's 95 % half-width on stationary packings: 12 packings give half of
+    3 packings' (1/sqrt(4)); the median over 60 realizations within 0.40-0.62 of it (the
+    half-width of one realization scatters by ~25 % with 8 degrees of freedom)."""
+    rng = np.random.default_rng(21)
+    ci = {n: np.median([ensemble_trend_test(_ensemble(n, rng), 0.0, 15 * D50)["trend_ci"]
+                        for _ in range(60)]) for n in (3, 12)}
+    assert 0.40 <= ci[12] / ci[3] <= 0.62
+
+
+def test_ensemble_test_holds_its_level():
+    """On 300 ensembles of 4 stationary packings (AR(1), phi 0.9) the slope is significant at
+    level 0.05 in 2-9 % of them: averaging packings does not correlate the batch means."""
+    rng = np.random.default_rng(22)
+    p = [ensemble_trend_test(_ensemble(4, rng), 0.0, 15 * D50)["p_value"] for _ in range(300)]
+    assert 0.02 <= np.mean(np.array(p) < 0.05) <= 0.09
+
+
+def test_ensemble_sees_a_shared_ramp_that_single_packings_pass():
+    """A ramp of +100 % across the window under noise of 120 % of the mean: one packing's
+    test resolves about +/- 160 % and refuses fewer than half of them (about a fifth); the
+    ensemble of 16 resolves about +/- 45 % and refuses at least 90 % of 50 realizations
+    (its trend within 3 half-widths of the true ramp)."""
+    rng = np.random.default_rng(23)
+    rule = SteadyRule(min_travel_d50=10.0)
+    single, refused = 0, 0
+    for _ in range(50):
+        runs = _ensemble(16, rng, ramp=1.0, noise=1.2)
+        single += sum(not steady_test(d, y, 0.1 * D50, D50, rule)["steady"] for d, y in runs)
+        r = ensemble_steady_test(runs, [0.0] * 16, [15 * D50] * 16, 0.1 * D50, D50, rule)
+        refused += not r["steady"] and r["reason"] == "trend"
+        assert abs(r["trend"] - 1.0) <= 3 * r["trend_ci"]
+    assert refused >= 45 and single / (50 * 16) < 0.5
+
+
+def test_ensemble_common_window_and_bad_input():
+    """The common window runs from the latest steady start to the earliest end; packings
+    that share no depth give 'no common window'; fewer than two packings is an error."""
+    rng = np.random.default_rng(24)
+    runs = _ensemble(3, rng, noise=0.01)
+    r = ensemble_steady_test(runs, [1 * D50, 2 * D50, 0.0], [15 * D50, 14 * D50, 13 * D50],
+                             0.1 * D50, D50)
+    assert (r["start"], r["end"]) == (2 * D50, 13 * D50) and r["steady"]
+    assert r["window_D50"] == pytest.approx(11.0) and r["packings"] == 3
+    r = ensemble_steady_test(runs, [10 * D50] * 3, [5 * D50] * 3, 0.1 * D50, D50)
+    assert not r["steady"] and r["reason"] == "no common window" and r["window"] == 0.0
+    with pytest.raises(ValueError, match="two or more packings"):
+        ensemble_trend_test(runs[:1], 0.0, 15 * D50)
+
+
 def test_rule_from_config_names_unknown_keys():
     assert SteadyRule.from_config({"trend_tol": 0.1}).trend_tol == 0.1
     with pytest.raises(ValueError, match="trend_toll"):

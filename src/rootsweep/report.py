@@ -328,6 +328,34 @@ def run_rate(bench_path, run_rates):
     return float(same[0][1][0]) if len(same) == 1 else math.nan
 
 
+def ensemble_rows(ds):
+    """Rows (D_root/D50, mode, steady packings, common window, trend +/- 95 %, verdict, the
+    single runs' resolutions) of the ensemble steady test: entries with two or more steady
+    packings (sweep variable ensemble_trend)."""
+    if "ensemble_trend" not in ds:
+        return []
+    rows = []
+    for i, r in enumerate(ds["ratio"].values):
+        for mode in ds["mode"].values:
+            sub = ds.sel(mode=mode).isel(ratio=i)
+            if not math.isfinite(float(sub["ensemble_steady"])):
+                continue
+            d_root, d50 = float(sub["D_root"]), float(sub["D50"])
+            w = float(sub["ensemble_window"])
+            runs = (ds["run_mode"].values == mode) & np.isclose(ds["run_ratio"].values, r) \
+                & ds["in_table"].values
+            single = 100 * ds["steady_trend_ci"].values[runs] if "run" in ds.dims else []
+            rows.append((f"{r:g}", str(mode), str(int(sub["n_steady"])),
+                         f"{w / d_root:.2f} D_root / {w / d50:.3g} D50",
+                         f"{100 * float(sub['ensemble_trend']):+.1f} ± "
+                         f"{100 * float(sub['ensemble_trend_ci']):.1f} %",
+                         ("steady" if float(sub["ensemble_steady"]) > 0.5 else
+                          "**not steady** (trend)")
+                         + f", p = {float(sub['ensemble_p_value']):.2g}",
+                         ", ".join(f"{c:.0f}" for c in sorted(single)) + " %"))
+    return rows
+
+
 def bench_rows(bench_records, ds):
     import json
     rates = json.loads(ds.attrs.get("run_rates", "{}"))
@@ -452,6 +480,17 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "then far from the rigid-grain limit.", "",
                   _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)",
                           "window", "travel", "largest overlap / R", "window mean [MPa]"), rrows)]
+    erows = ensemble_rows(ds)
+    if erows:
+        parts += ["", "## Steady state of the ensembles", "",
+                  "A point over two or more steady packings is tested once more as a whole: "
+                  "the same trend test on the packings' mean curve over the depths every "
+                  "steady window covers (`steady_state.ensemble_steady_test`). The packings "
+                  "are independent, so its resolution shrinks as 1/sqrt(n) with their number, "
+                  "where a longer window of one packing buys little at small D_root/D50.", "",
+                  _table(("D_root/D50", "mode", "steady packings", "common window",
+                          "ensemble trend (± 95 %)", "verdict",
+                          "the single runs' resolutions (± 95 %)"), erows)]
     btable = bracket_markdown(ds)
     if btable:
         parts += ["", "## Both boundary types on the same packings", "",

@@ -90,6 +90,12 @@ def run_result(path, rule=None):
     return attrs
 
 
+def series(path, variable="pressure"):
+    """(depth [m], values) of one series of a run file: what its steady test judges."""
+    with xr.open_dataset(path, engine=store.ENGINE) as ds:
+        return ds["depth"].values.astype(float), ds[variable].values.astype(float)
+
+
 def window_mean(path, start_depth, end_depth, variable="pressure"):
     """(mean, blocking SEM, records) of one series of a run file over the records whose
     depth lies in [start_depth, end_depth] (NaN, NaN, 0 when none do)."""

@@ -37,6 +37,13 @@ L / mean, is the test's resolution: a ramp much smaller than it passes whatever 
 relative to ``trend_tol``. It is reported beside every verdict (report, sweep file), since
 a window on a grain-scale signal (D_root/D50 < 1: 100-300 % measured) cannot tell a flat
 series from a steep ramp, and its "steady" says only that no ramp was seen.
+
+Where a point is an ensemble of packings, ``ensemble_steady_test`` applies the same trend
+test to the ensemble's mean curve over the depths every packing's steady window covers:
+the packings are independent, so the resolution shrinks as 1/sqrt(n) with the packings,
+where a longer window of one packing buys little once slow, grain-scale fluctuations
+dominate (at D_root/D50 = 0.1 the trend_ci of 2.5 to 15 D50 windows of one packing falls
+only as L^-0.16, measured on the converged profile's runs: README, "Steady state").
 """
 
 import dataclasses
@@ -193,4 +200,77 @@ def steady_test(depth, y, d_root, d50, rule=None):
         reasons.append("trend")
     out["steady"] = not reasons
     out["reason"] = ", ".join(reasons)
+    return out
+
+def ensemble_trend_test(series, start, end, batches=10):
+    """The trend test (``trend_test``) of an ensemble's mean curve over [start, end].
+
+    series: one (depth, y) pair per packing. Every packing's records in [start, end] are cut
+    into the same ``batches`` depth batches; a batch's ensemble mean is the mean over the
+    packings of their batch means (each packing weighs alike, as in the point's mean), and
+    the line through the ensemble batch means against the batch centres is tested with
+    t(batches - 2), as ``trend_test`` does. Returns trend_test's dict plus ``packings``;
+    NaN trend where a batch holds no record of some packing or the window is empty."""
+    nb = int(batches)
+    start, end = float(start), float(end)
+    if len(series) < 2:
+        raise ValueError(f"ensemble_trend_test needs two or more packings, got {len(series)}")
+    nan = dict(slope=math.nan, slope_se=math.nan, t=math.nan, p_value=math.nan,
+               trend=math.nan, trend_ci=math.nan, batches=nb, packings=len(series))
+    if nb < 3 or not end > start:
+        return nan
+    edges = np.linspace(start, end, nb + 1)
+    yb = np.zeros(nb)
+    for depth, y in series:
+        depth = np.asarray(depth, dtype=float)
+        y = np.asarray(y, dtype=float)
+        inside = (depth >= start) & (depth <= end)
+        k = np.minimum(np.searchsorted(edges, depth[inside], side="right") - 1, nb - 1)
+        counts = np.bincount(k, minlength=nb)
+        if np.any(counts == 0):
+            return nan
+        yb += np.bincount(k, weights=y[inside], minlength=nb) / counts
+    yb /= len(series)
+    xb = 0.5 * (edges[:-1] + edges[1:])
+    fit = stats.linregress(xb, yb)
+    se = float(fit.stderr)
+    mean = float(yb.mean())
+    if mean == 0.0:
+        return nan
+    p = float(fit.pvalue) if se > 0.0 else (0.0 if fit.slope != 0.0 else 1.0)
+    t = fit.slope / se if se > 0.0 else (math.inf if fit.slope != 0.0 else 0.0)
+    length = end - start
+    return dict(slope=float(fit.slope), slope_se=se, t=float(t), p_value=p,
+                trend=float(fit.slope * length / mean),
+                trend_ci=float(stats.t.ppf(0.975, nb - 2) * se * length / abs(mean)),
+                batches=nb, packings=len(series))
+
+
+def ensemble_steady_test(series, starts, ends, d_root, d50, rule=None):
+    """The steady verdict of an ensemble of packings (one point's runs).
+
+    series: (depth, y) per packing, each a run whose own window passed ``steady_test``;
+    starts, ends: each packing's steady start and final depth [m]. The common window runs
+    from the latest start to the earliest end, and the ensemble's mean curve over it fails,
+    as one run's window does, where its slope is significant (``rule.alpha``) and |trend| >
+    ``rule.trend_tol`` ('trend'), or where no trend can be fitted (no common window, a
+    batch without records: 'no common window'). The common window is not held to the
+    rule's minimum travel: each run stops when its own window first passes, so the common
+    one is usually a little shorter, and the minimum is there so that one run's mean rests
+    on enough grains, which n packings give n-fold. d_root and d50 are recorded only
+    (window_D_root, window_D50). Returns ensemble_trend_test's dict plus start, end,
+    window, window_D_root, window_D50, steady, reason."""
+    rule = SteadyRule() if rule is None else rule
+    lo, hi = float(max(starts)), float(min(ends))
+    out = ensemble_trend_test(series, lo, hi, rule.batches)
+    w = max(hi - lo, 0.0)
+    out.update(start=lo, end=hi, window=w, window_D_root=w / d_root, window_D50=w / d50)
+    if not math.isfinite(out["trend"]):
+        reason = "no common window"
+    elif out["p_value"] < rule.alpha and abs(out["trend"]) > rule.trend_tol:
+        reason = "trend"
+    else:
+        reason = ""
+    out["steady"] = not reason
+    out["reason"] = reason
     return out

@@ -8,7 +8,9 @@ analysis' ``SteadyRule``).
 (growth, push): each entry rests only on the runs that passed the steady-state test (NaN
 where none did), and says how many (``n_runs``, ``n_steady``). Several runs at one entry
 are an ensemble over packings (seeds): the entry is their mean, its uncertainty the
-standard error over the seeds combined with the runs' own SEMs (``ensemble``). Beside the
+standard error over the seeds combined with the runs' own SEMs (``ensemble``), and its
+steady test is also taken on the ensemble's mean curve (``ensemble_*``: the resolution
+shrinks with the packings, ``steady_state.ensemble_steady_test``). Beside the
 grid, dim ``run`` lists every run file with its verdict (steady, trend, window, overlap).
 ``collect_sensitivity`` puts the sensitivity runs of Fig. 5 on one axis: the chamber ratio
 D_chamber/D_root (Fig. 5a) or the tip velocity (Fig. 5b), each with its verdict.
@@ -21,8 +23,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .runs import MODES, run_result
-from .steady_state import SteadyRule
+from .runs import MODES, run_result, series
+from .steady_state import SteadyRule, ensemble_steady_test
 
 #: run-file key -> (SI units, long name, its name on the (ratio, mode) grid, its name on dim
 #: run); None: not on that dimension. The grid takes the steady runs' mean (seconds and
@@ -149,6 +151,33 @@ def ensemble(means, sems):
     return float(m.mean()), math.sqrt(spread ** 2 / n + own ** 2), spread
 
 
+#: (ratio, mode) variables of the ensemble steady test -> (units, long name)
+ENSEMBLE_VARIABLES = {
+    "ensemble_trend": ("1", "steady runs' mean curve (two or more packings): change of the "
+                            "fitted line across their common window / mean"),
+    "ensemble_trend_ci": ("1", "95 % half-width of ensemble_trend (the ensemble test's "
+                               "resolution)"),
+    "ensemble_p_value": ("1", "p value of the slope of the steady runs' mean curve"),
+    "ensemble_steady": ("1", "1 where the steady runs' mean curve passes the steady test "
+                             "over their common window, 0 where not, NaN with fewer than two "
+                             "steady runs"),
+    "ensemble_window": ("m", "common window of the steady runs: latest steady start to "
+                             "earliest final depth"),
+}
+
+
+def ensemble_entry(group, rule=None):
+    """ensemble_steady_test on a (ratio, mode) entry's steady runs (run_result dicts, two or
+    more): their pressure curves over their common window. Returns {ENSEMBLE_VARIABLES}."""
+    r = ensemble_steady_test([series(g["path"]) for g in group],
+                             [_value(g, "steady_start_depth") for g in group],
+                             [_value(g, "travel") for g in group],
+                             _value(group[0], "D_root"), _value(group[0], "D50"), rule)
+    return dict(ensemble_trend=r["trend"], ensemble_trend_ci=r["trend_ci"],
+                ensemble_p_value=r["p_value"], ensemble_steady=float(r["steady"]),
+                ensemble_window=r["window"])
+
+
 #: below SteadyRule.ratio_split, an entry planned as an ensemble (several packings) needs
 #: at least this many steady members: an ensemble of one has no spread
 MIN_ENSEMBLE = 2
@@ -176,6 +205,7 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     n_runs = np.zeros(shape, dtype=np.int64)
     n_steady = np.zeros(shape, dtype=np.int64)
     spread = np.full(shape, np.nan)
+    ens = {n: np.full(shape, np.nan) for n in ENSEMBLE_VARIABLES}
     groups = {}
     for r in runs:
         i, j = _index(ratios, float(r["ratio"]), rtol), MODES.index(r["mode"])
@@ -203,6 +233,9 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
             data[f"mean_{what}"][i, j], data[f"sem_{what}"][i, j] = m, e
             if what == "pressure":
                 spread[i, j] = sp
+        if len(ok) >= 2:
+            for name, v in ensemble_entry(ok, rule).items():
+                ens[name][i, j] = v
     ds = xr.Dataset({n: _variable(n, ("ratio", "mode"), v) for n, v in data.items()},
                     coords={"ratio": ("ratio", ratios, {"units": "1",
                                                         "long_name": "D_root / D50"}),
@@ -213,6 +246,8 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
                                    "on these only)"})
     ds["seed_spread_pressure"] = (("ratio", "mode"), spread, {
         "units": "Pa", "long_name": "standard deviation of the steady runs' means (seeds)"})
+    for name, (units, long_name) in ENSEMBLE_VARIABLES.items():
+        ds[name] = (("ratio", "mode"), ens[name], {"units": units, "long_name": long_name})
     ds = ds.assign_coords(
         run_file=("run", [r["path"] for r in runs], {"units": "1"}),
         run_ratio=("run", np.array([float(r["ratio"]) for r in runs]), {"units": "1"}),
