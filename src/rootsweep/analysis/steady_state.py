@@ -202,6 +202,7 @@ def steady_test(depth, y, d_root, d50, rule=None):
     out["reason"] = ", ".join(reasons)
     return out
 
+
 def ensemble_trend_test(series, start, end, batches=10):
     """The trend test (``trend_test``) of an ensemble's mean curve over [start, end].
 
