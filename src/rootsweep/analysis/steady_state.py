@@ -157,14 +157,21 @@ def trend_test(x, y, batches=10):
     yb = np.array([y[a:b].mean() for a, b in zip(edges[:-1], edges[1:])])
     if not np.ptp(xb) > 0.0:
         return nan
+    return _line_test(xb, yb, float(np.ptp(x)), float(y.mean()))
+
+
+def _line_test(xb, yb, length, mean):
+    """The least-squares line through batch means (xb, yb) and its t test (len(xb) - 2
+    degrees of freedom): slope, slope_se, t, p_value, trend (the line's change across
+    `length`, over `mean`), trend_ci (its 95 % half-width), batches."""
+    nb = len(xb)
     fit = stats.linregress(xb, yb)
     se = float(fit.stderr)
     t = fit.slope / se if se > 0.0 else (math.inf if fit.slope != 0.0 else 0.0)
     p = float(fit.pvalue) if se > 0.0 else (0.0 if fit.slope != 0.0 else 1.0)
-    mean = float(y.mean())
-    trend = fit.slope * float(np.ptp(x)) / mean if mean != 0.0 else math.inf
+    trend = fit.slope * length / mean if mean != 0.0 else math.inf
     # 95 % half-width of the relative trend (t with batches - 2 degrees of freedom)
-    ci = float(stats.t.ppf(0.975, nb - 2)) * se * float(np.ptp(x)) / abs(mean) \
+    ci = float(stats.t.ppf(0.975, nb - 2)) * se * length / abs(mean) \
         if mean != 0.0 else math.inf
     return dict(slope=float(fit.slope), slope_se=se, t=float(t), p_value=p,
                 trend=float(trend), trend_ci=float(ci), batches=nb)
@@ -232,19 +239,12 @@ def ensemble_trend_test(series, start, end, batches=10):
             return nan
         yb += np.bincount(k, weights=y[inside], minlength=nb) / counts
     yb /= len(series)
-    xb = 0.5 * (edges[:-1] + edges[1:])
-    fit = stats.linregress(xb, yb)
-    se = float(fit.stderr)
     mean = float(yb.mean())
     if mean == 0.0:
         return nan
-    p = float(fit.pvalue) if se > 0.0 else (0.0 if fit.slope != 0.0 else 1.0)
-    t = fit.slope / se if se > 0.0 else (math.inf if fit.slope != 0.0 else 0.0)
-    length = end - start
-    return dict(slope=float(fit.slope), slope_se=se, t=float(t), p_value=p,
-                trend=float(fit.slope * length / mean),
-                trend_ci=float(stats.t.ppf(0.975, nb - 2) * se * length / abs(mean)),
-                batches=nb, packings=len(series))
+    out = _line_test(0.5 * (edges[:-1] + edges[1:]), yb, end - start, mean)
+    out["packings"] = len(series)
+    return out
 
 
 def ensemble_steady_test(series, starts, ends, d_root, d50, rule=None):
