@@ -18,7 +18,8 @@ D50 = 1e-3
 
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
-              n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None, sector="full"):
+              n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None, sector="full",
+              noise=None):
     """A run file as ``rootsweep penetrate`` writes it (raw series only).
 
     The force (growth: tip; push: tip + shaft) rises over the first quarter of the records,
@@ -29,7 +30,9 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     ``ramp`` > 0 adds a linear rise of that fraction over the plateau (an unsteady run);
     ``below_end`` [m]: the soil left below the tip at the end of the travel (tip_start_gap =
     travel + below_end; default one D_root); ``sector`` 'quarter': a quarter chamber's file
-    (the forces a quarter of the body's ``force``, the pressure the same)."""
+    (the forces a quarter of the body's ``force``, the pressure the same); ``noise``: a
+    relative series added to the plateau instead of the alternating pattern (length n_time
+    - n_time // 4)."""
     rng = np.random.default_rng(seed)
     d_root = ratio * D50
     area = math.pi * d_root ** 2 / 4
@@ -46,7 +49,8 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     total = np.empty(n_time)
     total[:k] = force * np.linspace(0.0, 0.5, k)
     a = sem_force * math.sqrt(m - 1)
-    total[k:] = force + a * np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
+    total[k:] = force + (a * np.where(np.arange(m) % 2 == 0, 1.0, -1.0) if noise is None
+                         else force * np.asarray(noise, dtype=float))
     total[k:] += force * ramp * np.linspace(-0.5, 0.5, m)
     share = 0.7 if mode == "push" else 1.0
     pressure = total / area

@@ -233,6 +233,40 @@ def test_collect_tests_an_ensemble_on_its_mean_curve(tmp_path):
     assert row[6].count("%") == 1 and len(row[6].split(",")) == 3  # the three runs' own
 
 
+def test_ensemble_gate_refuses_an_entry_whose_mean_curve_rises(tmp_path):
+    """Eight packings share a 12 % rise over their plateaus under AR(1) noise of 8 % (phi
+    0.9): six runs pass their own test (the rise inside their resolution), their mean curve
+    fails it (+9.9 +/- 4.1 %). With the gate (default) the entry is NaN, its runs outside the
+    table, and the report says why; with ensemble_gate off it is the six runs' mean."""
+    rng = np.random.default_rng(4)
+
+    def ar(m, s, phi=0.9):
+        e, x = np.zeros(m), 0.0
+        for i in range(m):
+            x = phi * x + rng.normal() * s * math.sqrt(1 - phi ** 2)
+            e[i] = x
+        return e
+
+    runs = [write_run(tmp_path / f"r{k}.h5", "growth", 6.8, 3.0, ramp=0.12, run_seed=k,
+                      seed=k, noise=ar(90, 0.08)) for k in range(8)]
+    ds = collect(runs)
+    g = ds.sel(ratio=6.8, mode="growth")
+    assert int(g["n_steady"]) == 6 and float(g["ensemble_steady"]) == 0.0
+    assert float(g["ensemble_trend"]) - float(g["ensemble_trend_ci"]) > 0.05
+    assert np.isnan(float(g["mean_pressure"])) and not ds["in_table"].values.any()
+    from rootsweep.report import ensemble_rows, sweep_rows
+    (row,) = sweep_rows(ds)
+    assert row[:4] == ("6.8", "growth", "6 / 8", "refused as an ensemble")
+    (erow,) = ensemble_rows(ds)
+    assert erow[5].startswith("**not steady** (trend)") and len(erow[6].split(",")) == 6
+    assert "nan" not in erow[3]  # the common window in D_root and D50, from the runs
+    off = collect(runs, SteadyRule(ensemble_gate=False))
+    steady = off["steady"].values
+    assert float(off["mean_force"].sel(ratio=6.8, mode="growth")) == pytest.approx(
+        np.mean(off["run_mean_force"].values[steady]))
+    assert list(off["in_table"].values) == list(steady)
+
+
 def test_unsteady_runs_stay_out_of_the_table(tmp_path):
     """A run whose plateau still rises by 60 % fails the test ('trend'): listed per run, but
     the (ratio, mode) entry rests on the steady run only, or is NaN when none passed."""

@@ -201,7 +201,8 @@ def test_ensemble_sees_a_shared_ramp_that_single_packings_pass():
 
 def test_ensemble_common_window_and_bad_input():
     """The common window runs from the latest steady start to the earliest end; packings
-    that share no depth give 'no common window'; fewer than two packings is an error."""
+    that share no depth give 'no common window', a shared window with an empty batch or a zero
+    mean curve 'no fit'; fewer than two packings is an error."""
     rng = np.random.default_rng(24)
     runs = _ensemble(3, rng, noise=0.01)
     r = ensemble_steady_test(runs, [1 * D50, 2 * D50, 0.0], [15 * D50, 14 * D50, 13 * D50],
@@ -212,6 +213,14 @@ def test_ensemble_common_window_and_bad_input():
     assert not r["steady"] and r["reason"] == "no common window" and r["window"] == 0.0
     with pytest.raises(ValueError, match="two or more packings"):
         ensemble_trend_test(runs[:1], 0.0, 15 * D50)
+    # a shared window with nothing to fit: one packing's records stop short of the last
+    # batch, or the mean curve is zero
+    short = [runs[0], (runs[1][0][runs[1][0] < 10 * D50], runs[1][1][runs[1][0] < 10 * D50])]
+    r = ensemble_steady_test(short, [0.0] * 2, [15 * D50] * 2, 0.1 * D50, D50)
+    assert not r["steady"] and r["reason"] == "no fit" and r["window_D50"] == pytest.approx(15)
+    zero = [(d, 0.0 * y) for d, y in runs]
+    r = ensemble_steady_test(zero, [0.0] * 3, [15 * D50] * 3, 0.1 * D50, D50)
+    assert not r["steady"] and r["reason"] == "no fit"
 
 
 def test_rule_from_config_names_unknown_keys():

@@ -136,7 +136,8 @@ def headline_rows(attrs):
                    f"percentile {_fmt(pc)})"
             agreement = "same" if ours_within == within else "differs"
         else:
-            ours, agreement = "n/a", "not computed (run or packing missing)"
+            ours, agreement = "n/a", ("not computed (no steady entry at this ratio, or "
+                                        "the packing missing)")
         rows.append((f"<F_tip>/<F_particles>, D_root/D50 = {ratio:g} (Fig. 7)", ref, ours,
                      agreement))
     rows += _extra_ratio_rows(a)
@@ -244,6 +245,12 @@ def sweep_rows(ds):
             sub = ds.sel(mode=mode).isel(ratio=i)
             f = float(sub["mean_force"])
             if not math.isfinite(f):
+                ens = float(sub["ensemble_steady"]) if "ensemble_steady" in sub else math.nan
+                if ens == 0.0:
+                    rows.append((f"{r:g}", str(mode),
+                                 f"{int(sub['n_steady'])} / {int(sub['n_runs'])}",
+                                 "refused as an ensemble", "n/a (the runs' mean curve "
+                                 "trends: Steady state of the ensembles)", "", "", "", ""))
                 continue
             frac = float(sub["sector_fraction"]) if "sector_fraction" in sub else 1.0
             rows.append((f"{r:g}", f"{mode} (quarter)" if frac < 1.0 else str(mode),
@@ -340,18 +347,22 @@ def ensemble_rows(ds):
             sub = ds.sel(mode=mode).isel(ratio=i)
             if not math.isfinite(float(sub["ensemble_steady"])):
                 continue
-            d_root, d50 = float(sub["D_root"]), float(sub["D50"])
             w = float(sub["ensemble_window"])
             runs = (ds["run_mode"].values == mode) & np.isclose(ds["run_ratio"].values, r) \
-                & ds["in_table"].values
-            single = 100 * ds["steady_trend_ci"].values[runs] if "run" in ds.dims else []
+                & ds["steady"].values
+            # from the runs: a gated entry's own D_root is NaN
+            d_root = float(ds["run_D_root"].values[runs][0])
+            d50 = float(ds["run_D50"].values[runs][0])
+            single = 100 * ds["steady_trend_ci"].values[runs]
+            trend = float(sub["ensemble_trend"])
             rows.append((f"{r:g}", str(mode), str(int(sub["n_steady"])),
                          f"{w / d_root:.2f} D_root / {w / d50:.3g} D50",
-                         f"{100 * float(sub['ensemble_trend']):+.1f} ± "
+                         f"{100 * trend:+.1f} ± "
                          f"{100 * float(sub['ensemble_trend_ci']):.1f} %",
-                         ("steady" if float(sub["ensemble_steady"]) > 0.5 else
-                          "**not steady** (trend)")
-                         + f", p = {float(sub['ensemble_p_value']):.2g}",
+                         "steady" + f", p = {float(sub['ensemble_p_value']):.2g}"
+                         if float(sub["ensemble_steady"]) > 0.5 else
+                         "**not steady** (trend)" + f", p = {float(sub['ensemble_p_value']):.2g}"
+                         if math.isfinite(trend) else "**not steady** (no fit)",
                          ", ".join(f"{c:.0f}" for c in sorted(single)) + " %"))
     return rows
 
@@ -487,7 +498,13 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "the same trend test on the packings' mean curve over the depths every "
                   "steady window covers (`steady_state.ensemble_steady_test`). The packings "
                   "are independent, so its resolution shrinks as 1/sqrt(n) with their number, "
-                  "where a longer window of one packing buys little at small D_root/D50.", "",
+                  "where a longer window of one packing buys little at small D_root/D50. "
+                  + ("A point refused here leaves the tables, the fits and the headline "
+                     "numbers (`steady.ensemble_gate`)."
+                     if json.loads(ds.attrs.get("config", "{}")).get("steady", {})
+                     .get("ensemble_gate", True) else
+                     "Reported only: `steady.ensemble_gate` is off, so a refused point "
+                     "stays in the tables."), "",
                   _table(("D_root/D50", "mode", "steady packings", "common window",
                           "ensemble trend (± 95 %)", "verdict",
                           "the single runs' resolutions (± 95 %)"), erows)]

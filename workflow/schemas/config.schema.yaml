@@ -69,6 +69,7 @@ properties:
       trend_tol: {type: number, exclusiveMinimum: 0}
       min_records: {type: integer, minimum: 3}
       batches: {type: integer, minimum: 3}
+      ensemble_gate: {type: boolean, description: "an entry over two or more steady packings enters the tables only where their mean curve passes the steady test too (default true)"}
   sensitivity:
     type: object
     additionalProperties: false

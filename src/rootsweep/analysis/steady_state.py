@@ -115,6 +115,9 @@ class SteadyRule:
     trend_tol: float = 0.05        # a trend below this fraction of the mean is not a trend
     min_records: int = 20
     batches: int = 10              # batch means of the trend test
+    # an entry over two or more steady packings enters the tables only where their mean
+    # curve passes the test too (ensemble_steady_test); False: reported beside, not a gate
+    ensemble_gate: bool = True
 
     @classmethod
     def from_config(cls, cfg):
@@ -254,8 +257,9 @@ def ensemble_steady_test(series, starts, ends, d_root, d50, rule=None):
     starts, ends: each packing's steady start and final depth [m]. The common window runs
     from the latest start to the earliest end, and the ensemble's mean curve over it fails,
     as one run's window does, where its slope is significant (``rule.alpha``) and |trend| >
-    ``rule.trend_tol`` ('trend'), or where no trend can be fitted (no common window, a
-    batch without records: 'no common window'). The common window is not held to the
+    ``rule.trend_tol`` ('trend'), or where no trend can be fitted: the packings share no
+    depth ('no common window'), or a batch holds no record of some packing or the mean curve
+    is zero ('no fit'). The common window is not held to the
     rule's minimum travel: each run stops when its own window first passes, so the common
     one is usually a little shorter, and the minimum is there so that one run's mean rests
     on enough grains, which n packings give n-fold. d_root and d50 are recorded only
@@ -266,8 +270,10 @@ def ensemble_steady_test(series, starts, ends, d_root, d50, rule=None):
     out = ensemble_trend_test(series, lo, hi, rule.batches)
     w = max(hi - lo, 0.0)
     out.update(start=lo, end=hi, window=w, window_D_root=w / d_root, window_D50=w / d50)
-    if not math.isfinite(out["trend"]):
+    if not hi > lo:
         reason = "no common window"
+    elif not math.isfinite(out["trend"]):
+        reason = "no fit"
     elif out["p_value"] < rule.alpha and abs(out["trend"]) > rule.trend_tol:
         reason = "trend"
     else:

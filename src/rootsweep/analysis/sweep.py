@@ -195,9 +195,13 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     ``PER_RUN``, and ``in_table`` (the run's mean is part of its entry); attribute
     ``run_files``: JSON {"<mode>/<ratio>": [paths]}. Below ``rule.ratio_split`` an entry with
     several runs (packings) needs ``min_ensemble`` steady ones (NaN otherwise: one steady run
-    out of three is one packing's answer, not the ensemble's).
+    out of three is one packing's answer, not the ensemble's). An entry over two or more
+    steady runs is NaN too where their mean curve fails ``ensemble_steady_test`` and
+    ``rule.ensemble_gate`` is set (the default): each run flat within its own resolution,
+    the ensemble still rising.
     """
     rule_split = (SteadyRule() if rule is None else rule).ratio_split
+    gate = (SteadyRule() if rule is None else rule).ensemble_gate
     runs = [read_run_attrs(p, rule) for p in unique_paths(run_paths)]
     ratios = group_values([r["ratio"] for r in runs], rtol)
     shape = (len(ratios), len(MODES))
@@ -219,6 +223,11 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
         if not ok or (ratios[i] < rule_split and len(group) > 1
                       and len(ok) < min(min_ensemble, len(group))):
             continue
+        if len(ok) >= 2:
+            for name, v in ensemble_entry(ok, rule).items():
+                ens[name][i, j] = v
+            if gate and not ens["ensemble_steady"][i, j] > 0.5:
+                continue
         for g in ok:
             g["in_table"] = True
         for name, (attr, _, _) in RUN_VARIABLES.items():
@@ -233,9 +242,6 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
             data[f"mean_{what}"][i, j], data[f"sem_{what}"][i, j] = m, e
             if what == "pressure":
                 spread[i, j] = sp
-        if len(ok) >= 2:
-            for name, v in ensemble_entry(ok, rule).items():
-                ens[name][i, j] = v
     ds = xr.Dataset({n: _variable(n, ("ratio", "mode"), v) for n, v in data.items()},
                     coords={"ratio": ("ratio", ratios, {"units": "1",
                                                         "long_name": "D_root / D50"}),
@@ -258,8 +264,9 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
                     {"units": "1", "long_name": "the run passed the steady-state test"})
     ds["in_table"] = ("run", np.array([bool(r.get("in_table", False)) for r in runs]), {
         "units": "1", "long_name": "the run's mean is part of its (ratio, mode) entry (steady, "
-                                   "and below D_root/D50 = 1 one of at least two steady "
-                                   "packings)"})
+                                   "below the steady rule's ratio_split one of at least two "
+                                   "steady packings, and with the ensemble gate one of an "
+                                   "ensemble whose mean curve is steady)"})
     ds["steady_reason"] = ("run", [r["steady_reason"] or "steady" for r in runs],
                            {"units": "1",
                             "long_name": "why the test failed (short window, trend)"})
