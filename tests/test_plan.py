@@ -76,6 +76,24 @@ def test_seed_ratios_make_an_ensemble_above_seeds_below_and_the_estimate_counts_
         SweepPlan(_profile(**base, sweep__seed_ratios=[4.5]))
 
 
+def test_point_seeds_give_one_point_its_own_packings():
+    """sweep.point_seeds: six packings at 0.1 (growth and push), three at the other points
+    below seeds_below, one above; a point_seeds ratio the sweep does not run is refused."""
+    base = dict(sweep__ratios=[0.1, 0.3, 6.8], sweep__push_ratios=[0.1],
+                sweep__seeds=[0, 1, 2], sweep__seeds_below=1.0)
+    t = SweepPlan(_profile(**base, sweep__point_seeds=[
+        dict(ratio=0.1, seeds=[0, 1, 2, 3, 4, 5])])).sweep_table()
+    seeds = {}
+    for e in t:
+        seeds.setdefault((e["mode"], e["ratio"]), []).append(e["seed"])
+    assert {k: sorted(v) for k, v in seeds.items()} == {
+        ("growth", 0.1): [0, 1, 2, 3, 4, 5], ("push", 0.1): [0, 1, 2, 3, 4, 5],
+        ("growth", 0.3): [0, 1, 2], ("growth", 6.8): [0]}
+    assert len({e["path"] for e in t}) == len(t)
+    with pytest.raises(ValueError, match="sweep.point_seeds: 0.2 is not one of sweep.ratios"):
+        SweepPlan(_profile(**base, sweep__point_seeds=[dict(ratio=0.2, seeds=[0, 1])]))
+
+
 def test_density_scale_keeps_the_inertial_number_below_the_target():
     """With sweep.inertial_target: the largest power of 2 <= max_density_scale whose inertial
     number I = (v / D_root) D50 sqrt(s rho / p) stays at or below the target (computed here

@@ -24,7 +24,11 @@ from ..workflow import fmt
 
 def seeds_at(ratio, sweep):
     """sample.seed values of the sweep point at D_root/D50 = ratio for a profile's sweep
-    section: sweep.seeds below seeds_below (default 1) and at seed_ratios, else [0]."""
+    section: a point listed in point_seeds its own list, else sweep.seeds below seeds_below
+    (default 1) and at seed_ratios, else [0]."""
+    for p in sweep.get("point_seeds", []):
+        if math.isclose(float(ratio), float(p["ratio"])):
+            return [int(k) for k in p["seeds"]]
     seeds = [int(k) for k in sweep.get("seeds", [0])]
     ensemble = float(ratio) < float(sweep.get("seeds_below", 1.0)) or any(
         math.isclose(float(ratio), float(r)) for r in sweep.get("seed_ratios", []))
@@ -101,12 +105,14 @@ class SweepPlan:
         sw = config["sweep"]
         # committed run files (sweep.stored_runs): a run found there is an input, not a job
         self.stored_runs = sw.get("stored_runs")
-        # seeds are read where needed (seeds_at); only seed_ratios is checked here
-        for r in (float(x) for x in sw.get("seed_ratios", [])):
-            if not any(math.isclose(r, float(x)) for x in sw["ratios"]):
-                raise ValueError(f"sweep.seed_ratios: {r:g} is not one of sweep.ratios "
-                                 f"{sw['ratios']} (a seed ensemble of a point the sweep "
-                                 f"does not run)")
+        # seeds are read where needed (seeds_at); only their ratios are checked here
+        for key, rs in (("seed_ratios", sw.get("seed_ratios", [])),
+                        ("point_seeds", [p["ratio"] for p in sw.get("point_seeds", [])])):
+            for r in (float(x) for x in rs):
+                if not any(math.isclose(r, float(x)) for x in sw["ratios"]):
+                    raise ValueError(f"sweep.{key}: {r:g} is not one of sweep.ratios "
+                                     f"{sw['ratios']} (a seed ensemble of a point the sweep "
+                                     f"does not run)")
         self.sens = config["sensitivity"]
         tc = fmt(config["triaxial"]["chamber_per_d50"])
         self.plain = f"results/packings/plain_c{tc}.h5"
