@@ -77,8 +77,9 @@ def test_seed_ratios_make_an_ensemble_above_seeds_below_and_the_estimate_counts_
 
 
 def test_point_seeds_give_one_point_its_own_packings():
-    """sweep.point_seeds: six packings at 0.1 (growth and push), three at the other points
-    below seeds_below, one above; a point_seeds ratio the sweep does not run is refused."""
+    """sweep.point_seeds: six packings at 0.1 (growth and push, or growth only with modes),
+    three at the other points below seeds_below, one above; a point_seeds ratio the sweep
+    does not run is refused."""
     base = dict(sweep__ratios=[0.1, 0.3, 6.8], sweep__push_ratios=[0.1],
                 sweep__seeds=[0, 1, 2], sweep__seeds_below=1.0)
     t = SweepPlan(_profile(**base, sweep__point_seeds=[
@@ -90,6 +91,17 @@ def test_point_seeds_give_one_point_its_own_packings():
         ("growth", 0.1): [0, 1, 2, 3, 4, 5], ("push", 0.1): [0, 1, 2, 3, 4, 5],
         ("growth", 0.3): [0, 1, 2], ("growth", 6.8): [0]}
     assert len({e["path"] for e in t}) == len(t)
+    # growth only: push keeps the ensemble of sweep.seeds; the estimate counts six packings
+    from rootsweep.estimate import estimate
+    cfg = _profile(**base, sweep__point_seeds=[
+        dict(ratio=0.1, seeds=[0, 1, 2, 3, 4, 5], modes=["growth"])])
+    t = SweepPlan(cfg).sweep_table()
+    assert sorted(e["seed"] for e in t if (e["mode"], e["ratio"]) == ("push", 0.1)) == [0, 1, 2]
+    assert sorted(e["seed"] for e in t if (e["mode"], e["ratio"]) == ("growth", 0.1)) == \
+        list(range(6))
+    rows = {(r[0], r[1]): r for r in estimate(cfg)}
+    assert ("growth sweep", "D_root/D50 = 0.1 (6 seeds)") in rows
+    assert ("push", "D_root/D50 = 0.1 (3 seeds)") in rows
     with pytest.raises(ValueError, match="sweep.point_seeds: 0.2 is not one of sweep.ratios"):
         SweepPlan(_profile(**base, sweep__point_seeds=[dict(ratio=0.2, seeds=[0, 1])]))
 

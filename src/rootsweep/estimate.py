@@ -199,8 +199,9 @@ def run_cost(ratio, cd50, cfg, velocity, rate, safety=0.5, push=False, levers=Fa
     return n, work * steps / rate / 3600.0, n * compaction_steps(cfg, ratio) / rate / 3600.0
 
 
-def seeds(ratio, cfg):
-    return len(seeds_at(ratio, cfg.get("sweep", {})))
+def seeds(ratio, cfg, mode=None):
+    """Packings of a sweep point (mode None: every packing it needs; else that mode's runs)."""
+    return len(seeds_at(ratio, cfg.get("sweep", {}), mode))
 
 
 def estimate(cfg, rate=2.0e6, levers=False):
@@ -218,14 +219,14 @@ def estimate(cfg, rate=2.0e6, levers=False):
     packs = {}
     growth = set()  # (ratio, chamber, velocity) of the sweep's growth runs
     for r in cfg["sweep"]["ratios"]:
-        k = seeds(r, cfg)
+        k = seeds(r, cfg, "growth")
         n, ch, comp = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
-        packs[(r, cd(r))] = (n, k * comp)
+        packs[(r, cd(r))] = (n, seeds(r, cfg) * comp)
         growth.add((float(r), float(cd(r)), float(v0)))
         rows.append(("growth sweep", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
                      n, k * ch))
     for r in cfg["sweep"]["push_ratios"]:
-        k = seeds(r, cfg)
+        k = seeds(r, cfg, "push")
         n, ch, _ = run_cost(r, cd(r), cfg, v0, rate, levers=levers)
         rows.append(("push", f"D_root/D50 = {r:g}" + (f" ({k} seeds)" if k > 1 else ""),
                      n, k * ch))

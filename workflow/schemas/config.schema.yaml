@@ -55,13 +55,14 @@ properties:
       seed_ratios: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "points at or above seeds_below that are seed ensembles too (their seed spread measured); each must be one of sweep.ratios (default none)"}
       point_seeds:
         type: array
-        description: "points with their own packings (growth and push alike), before seeds / seed_ratios: e.g. six packings at 0.1, where one packing's window resolves a trend only to ~270 % and the ensemble test's resolution shrinks as 1/sqrt(n)"
+        description: "points with their own packings (growth and push alike unless modes says), before seeds / seed_ratios: e.g. six packings at 0.1, where one packing's window resolves a trend only to ~270 % and the ensemble test's resolution shrinks as 1/sqrt(n)"
         items:
           type: object
           additionalProperties: false
           properties:
             ratio: {type: number, exclusiveMinimum: 0}
             seeds: {type: array, minItems: 1, uniqueItems: true, items: {type: integer, minimum: 0}}
+            modes: {type: array, minItems: 1, uniqueItems: true, items: {enum: [growth, push]}, description: "the modes these packings run (default both; the other mode keeps seeds / seed_ratios)"}
           required: [ratio, seeds]
       inertial_target: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "mass-scale each sweep run by the largest power of 2 (<= max_density_scale) keeping I = (v / D_root) D50 sqrt(s rho / p) at or below this; absent: penetration.density_scale"}
       max_density_scale: {type: number, minimum: 1, maximum: 1024}

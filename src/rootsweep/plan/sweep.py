@@ -22,12 +22,14 @@ from ..scenes.sample import tall_chamber
 from ..workflow import fmt
 
 
-def seeds_at(ratio, sweep):
-    """sample.seed values of the sweep point at D_root/D50 = ratio for a profile's sweep
-    section: a point listed in point_seeds its own list, else sweep.seeds below seeds_below
-    (default 1) and at seed_ratios, else [0]."""
+def seeds_at(ratio, sweep, mode=None):
+    """sample.seed values of the sweep point at D_root/D50 = ratio (and mode; None: every
+    packing the point needs) for a profile's sweep section: a point listed in point_seeds
+    (for its modes, default both) its own list, else sweep.seeds below seeds_below (default
+    1) and at seed_ratios, else [0]."""
     for p in sweep.get("point_seeds", []):
-        if math.isclose(float(ratio), float(p["ratio"])):
+        if math.isclose(float(ratio), float(p["ratio"])) and (
+                mode is None or mode in p.get("modes", ("growth", "push"))):
             return [int(k) for k in p["seeds"]]
     seeds = [int(k) for k in sweep.get("seeds", [0])]
     ensemble = float(ratio) < float(sweep.get("seeds_below", 1.0)) or any(
@@ -150,11 +152,11 @@ class SweepPlan:
         return smp if seed is None else dict(smp, seed=int(seed))
 
     # ---- the sweep
-    def seeds_at(self, ratio):
+    def seeds_at(self, ratio, mode=None):
         """Packings (sample.seed values) of a sweep point: an ensemble below seeds_below,
         where one packing's grains decide the answer, and at sweep.seed_ratios (a point
         whose seed spread is measured); the profile's own packing (seed 0) elsewhere."""
-        return seeds_at(ratio, self.config["sweep"])
+        return seeds_at(ratio, self.config["sweep"], mode)
 
     def density_scale_at(self, ratio, velocity=None):
         """Mass scaling of a run: penetration.density_scale, or with sweep.inertial_target
@@ -199,7 +201,7 @@ class SweepPlan:
                               lev="q" if int(k) == 0 else f"qsd{int(k)}")
                 for r in q.get("test_ratios", [])
                 if ratio is None or float(r) == float(ratio)
-                for k in self.seeds_at(r)]
+                for k in self.seeds_at(r, "growth")]
 
     def stored(self, path):
         """The committed copy of a run (sweep.stored_runs/<its file name>) when there is
@@ -243,13 +245,13 @@ class SweepPlan:
 
     def sweep_table(self):
         """The sweep's runs as dicts (stage, mode, ratio, seed, path): growth at every sweep
-        ratio, push at push_ratios, each over seeds_at(ratio)."""
+        ratio, push at push_ratios, each over seeds_at(ratio, mode)."""
         sw = self.config["sweep"]
         return [dict(stage=stage, mode=mode, ratio=float(r), seed=k,
                      path=self.stored(self.seed_run_path(mode, r, k)))
                 for stage, mode, ratios in (("growth sweep", "growth", sw["ratios"]),
                                             ("push", "push", sw["push_ratios"]))
-                for r in ratios for k in self.seeds_at(r)]
+                for r in ratios for k in self.seeds_at(r, mode)]
 
     def sweep_runs(self):
         return [e["path"] for e in self.sweep_table()]
