@@ -116,6 +116,10 @@ sweep:
   # seed_ratios 6.8: three packings at 6.8 too (growth and push), so that the pressure and the
   # growth-vs-push saving there carry a seed spread, not one packing's number
   seed_ratios: [6.8]
+  # six growth packings at 0.1 (push keeps three): one packing's 15 D50 window resolves a
+  # trend only to ~270 %, the ensemble test's resolution shrinks as 1/sqrt(n) (138 % with
+  # three; README, "Steady state you can trust")
+  point_seeds: [{ratio: 0.1, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]}]
   stored_runs: docs/reproduction/converged/runs
 # min_travel_root 2 (was 1): at 6.8 the start-up transient lasts ~2.5 D_root and ends in a
 # slow rise (6-7 % over its last 1.5 D_root) that a 1 D_root window passes at p > 0.05; a
