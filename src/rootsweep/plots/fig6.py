@@ -17,9 +17,10 @@ REGIMES = {"small": ("#7048e8", "-"), "large": ("#1c7ed6", "--")}
 
 
 def _unsteady(ax, ds, var, scale):
-    """Runs outside the table (failed the steady-state test, or the steady member of a
-    small-ratio ensemble too few of whose packings passed), as open markers at their window
-    mean (not in the fits or the headlines)."""
+    """Runs outside the table (failed the steady-state test, the steady member of a
+    small-ratio ensemble too few of whose packings passed, or of an ensemble whose mean
+    curve failed it), as open markers at their window mean (not in the fits or the
+    headlines)."""
     if "run" not in ds.dims:
         return
     inside = ds["in_table"].values.astype(bool) if "in_table" in ds \
@@ -34,8 +35,8 @@ def _unsteady(ax, ds, var, scale):
         k = (modes == mode) & np.isfinite(y) & (y > 0)
         if k.any():
             ax.plot(x[k], y[k], MARKERS[mode], mfc="none", color=COLOURS[mode], ms=6,
-                    label=f"{mode}, not steady or too few steady packings "
-                    f"({int(k.sum())} runs)")
+                    label=f"{mode}, not steady (run or ensemble) or too few steady "
+                    f"packings ({int(k.sum())} runs)")
 
 
 def _points(ax, ds, var, scale):
