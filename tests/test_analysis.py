@@ -222,7 +222,8 @@ def test_collect_tests_an_ensemble_on_its_mean_curve(tmp_path):
     one = write_run(tmp_path / "one.h5", "growth", 6.8, 3.0)
     ds = collect(runs + [one])
     g = ds.sel(ratio=0.1, mode="growth")
-    assert float(g["ensemble_steady"]) == 1.0
+    assert float(g["ensemble_steady"]) == 1.0 and str(g["ensemble_reason"].values) == "steady"
+    assert str(ds["ensemble_reason"].sel(ratio=6.8, mode="growth").values) == "n/a"
     assert abs(float(g["ensemble_trend"])) < float(g["ensemble_trend_ci"]) < 0.1
     assert float(g["ensemble_window"]) > 0.0
     assert np.isnan(float(ds["ensemble_trend"].sel(ratio=6.8, mode="growth")))
@@ -254,9 +255,15 @@ def test_ensemble_gate_refuses_an_entry_whose_mean_curve_rises(tmp_path):
     assert int(g["n_steady"]) == 6 and float(g["ensemble_steady"]) == 0.0
     assert float(g["ensemble_trend"]) - float(g["ensemble_trend_ci"]) > 0.05
     assert np.isnan(float(g["mean_pressure"])) and not ds["in_table"].values.any()
+    assert str(g["ensemble_reason"].values) == "trend"
+    # the cost columns stay: the runs were run
+    assert float(g["wall_seconds"]) == pytest.approx(60.0) and float(g["particles"]) == 5000
     from rootsweep.report import ensemble_rows, sweep_rows
     (row,) = sweep_rows(ds)
     assert row[:4] == ("6.8", "growth", "6 / 8", "refused as an ensemble")
+    assert row[4].startswith("n/a") and row[5] == "5000" and row[6] == "60"
+    from rootsweep.plots.fig8 import _ensemble_label
+    assert _ensemble_label(ds, 6.8, "growth") == "; 6 of 8 steady, refused as an ensemble"
     (erow,) = ensemble_rows(ds)
     assert erow[5].startswith("**not steady** (trend)") and len(erow[6].split(",")) == 6
     assert "nan" not in erow[3]  # the common window in D_root and D50, from the runs

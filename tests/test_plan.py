@@ -102,6 +102,17 @@ def test_point_seeds_give_one_point_its_own_packings():
     rows = {(r[0], r[1]): r for r in estimate(cfg)}
     assert ("growth sweep", "D_root/D50 = 0.1 (6 seeds)") in rows
     assert ("push", "D_root/D50 = 0.1 (3 seeds)") in rows
+    # the packings a point needs: the union over its modes (push only where it runs)
+    split = _profile(**base, sweep__point_seeds=[dict(ratio=0.1, seeds=[3, 4, 5, 6, 7, 8],
+                                                       modes=["growth"])])
+    assert SweepPlan(split).seeds_at(0.1) == list(range(9))
+    assert SweepPlan(split).seeds_at(0.3) == [0, 1, 2]
+    assert SweepPlan(_profile(**dict(base, sweep__push_ratios=[]), sweep__point_seeds=[
+        dict(ratio=0.1, seeds=[3, 4], modes=["growth"])])).seeds_at(0.1) == [3, 4]
+    with pytest.raises(ValueError, match=r"ratio 0.1 \(growth\) is listed twice"):
+        SweepPlan(_profile(**base, sweep__point_seeds=[dict(ratio=0.1, seeds=[0, 1]),
+                                                       dict(ratio=0.1, seeds=[2],
+                                                            modes=["growth"])]))
     with pytest.raises(ValueError, match="sweep.point_seeds: 0.2 is not one of sweep.ratios"):
         SweepPlan(_profile(**base, sweep__point_seeds=[dict(ratio=0.2, seeds=[0, 1])]))
 

@@ -244,19 +244,17 @@ def sweep_rows(ds):
         for mode in ds["mode"].values:
             sub = ds.sel(mode=mode).isel(ratio=i)
             f = float(sub["mean_force"])
-            if not math.isfinite(f):
-                ens = float(sub["ensemble_steady"]) if "ensemble_steady" in sub else math.nan
-                if ens == 0.0:
-                    rows.append((f"{r:g}", str(mode),
-                                 f"{int(sub['n_steady'])} / {int(sub['n_runs'])}",
-                                 "refused as an ensemble", "n/a (the runs' mean curve "
-                                 "trends: Steady state of the ensembles)", "", "", "", ""))
+            refused = "ensemble_reason" in sub and str(sub["ensemble_reason"].values) == "trend"
+            if not math.isfinite(f) and not refused:
                 continue
             frac = float(sub["sector_fraction"]) if "sector_fraction" in sub else 1.0
             rows.append((f"{r:g}", f"{mode} (quarter)" if frac < 1.0 else str(mode),
                          f"{int(sub['n_steady'])} / {int(sub['n_runs'])}"
                          if "n_steady" in sub else "1 / 1",
+                         "refused as an ensemble" if not math.isfinite(f) else
                          f"{f:.4g} ± {float(sub['sem_force']):.2g}",
+                         "n/a (the runs' mean curve trends: Steady state of the ensembles)"
+                         if not math.isfinite(f) else
                          f"{float(sub['mean_pressure']) / 1e6:.4g} ± "
                          f"{float(sub['sem_pressure']) / 1e6:.2g}",
                          _fmt(float(sub["particles"]), 6),
@@ -355,6 +353,8 @@ def ensemble_rows(ds):
             d50 = float(ds["run_D50"].values[runs][0])
             single = 100 * ds["steady_trend_ci"].values[runs]
             trend = float(sub["ensemble_trend"])
+            why = str(sub["ensemble_reason"].values) if "ensemble_reason" in sub else (
+                "trend" if math.isfinite(trend) else "no fit")
             rows.append((f"{r:g}", str(mode), str(int(sub["n_steady"])),
                          f"{w / d_root:.2f} D_root / {w / d50:.3g} D50",
                          f"{100 * trend:+.1f} ± "
@@ -362,7 +362,7 @@ def ensemble_rows(ds):
                          "steady" + f", p = {float(sub['ensemble_p_value']):.2g}"
                          if float(sub["ensemble_steady"]) > 0.5 else
                          "**not steady** (trend)" + f", p = {float(sub['ensemble_p_value']):.2g}"
-                         if math.isfinite(trend) else "**not steady** (no fit)",
+                         if why == "trend" else f"not tested ({why}): the runs' verdicts stand",
                          ", ".join(f"{c:.0f}" for c in sorted(single)) + " %"))
     return rows
 
@@ -480,8 +480,11 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "the steady-state test (MSER-5 start, then a window of at least the minimum "
                   "travel with no significant trend beyond the tolerance: "
                   "`analysis/steady_state.py`, thresholds in the sweep file's `config`). Only "
-                  "these enter the table above, the fits and the headline numbers; a point "
-                  "below D_root/D50 = 1 is the mean over its steady packings (seeds). Trend: "
+                  "these enter the table above, the fits and the headline numbers (a "
+                  "saving: two means at equal depths on a packing whose growth run is "
+                  "steady), and a point of several packings only where their mean curve "
+                  "passes too (Steady state of the ensembles); a point below the rule's "
+                  "ratio_split is the mean over its steady packings (seeds). Trend: "
                   "change of the fitted line across the window, relative to the mean, with "
                   "its 95 % half-width: the test's resolution (a ramp well inside it passes; "
                   "where it exceeds 100 %, below D_root/D50 = 1, the window cannot tell a "
@@ -499,10 +502,12 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "steady window covers (`steady_state.ensemble_steady_test`). The packings "
                   "are independent, so its resolution shrinks as 1/sqrt(n) with their number, "
                   "where a longer window of one packing buys little at small D_root/D50. "
-                  + ("A point refused here leaves the tables, the fits and the headline "
-                     "numbers (`steady.ensemble_gate`)."
+                  + ("A point refused here (a trend) leaves the tables, the fits and the "
+                     "headline numbers (`steady.ensemble_gate`), the growth-vs-push savings "
+                     "excepted: they compare the two modes at equal depths."
+                     # a sweep file written before the gate existed has no key: not gated
                      if json.loads(ds.attrs.get("config", "{}")).get("steady", {})
-                     .get("ensemble_gate", True) else
+                     .get("ensemble_gate", False) else
                      "Reported only: `steady.ensemble_gate` is off, so a refused point "
                      "stays in the tables."), "",
                   _table(("D_root/D50", "mode", "steady packings", "common window",

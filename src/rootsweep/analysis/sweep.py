@@ -164,6 +164,16 @@ ENSEMBLE_VARIABLES = {
     "ensemble_window": ("m", "common window of the steady runs: latest steady start to "
                              "earliest final depth"),
 }
+#: the ensemble test's verdict in words, on (ratio, mode): '' steady, 'trend' (the gate
+#: refuses the entry), 'no common window' / 'no fit' (no test: the single runs' verdicts
+#: stand), 'n/a' fewer than two steady runs
+ENSEMBLE_REASON = ("1", "why the steady runs' mean curve failed the steady test (trend: the "
+                        "entry is refused with steady.ensemble_gate; no common window, no "
+                        "fit: not testable, the entry stands on its runs); steady where it "
+                        "passed, n/a with fewer than two steady runs")
+#: an entry's cost, kept where the ensemble gate refuses its value (the runs were run)
+COSTS = ("wall_seconds", "steps", "particles", "particle_steps_per_s", "D_root", "D50",
+         "D_chamber", "velocity", "sector_fraction")
 
 
 def ensemble_entry(group, rule=None):
@@ -175,7 +185,7 @@ def ensemble_entry(group, rule=None):
                              _value(group[0], "D_root"), _value(group[0], "D50"), rule)
     return dict(ensemble_trend=r["trend"], ensemble_trend_ci=r["trend_ci"],
                 ensemble_p_value=r["p_value"], ensemble_steady=float(r["steady"]),
-                ensemble_window=r["window"])
+                ensemble_window=r["window"], ensemble_reason=r["reason"] or "steady")
 
 
 #: below SteadyRule.ratio_split, an entry planned as an ensemble (several packings) needs
@@ -196,9 +206,11 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     ``run_files``: JSON {"<mode>/<ratio>": [paths]}. Below ``rule.ratio_split`` an entry with
     several runs (packings) needs ``min_ensemble`` steady ones (NaN otherwise: one steady run
     out of three is one packing's answer, not the ensemble's). An entry over two or more
-    steady runs is NaN too where their mean curve fails ``ensemble_steady_test`` and
-    ``rule.ensemble_gate`` is set (the default): each run flat within its own resolution,
-    the ensemble still rising.
+    steady runs is NaN too where their mean curve fails ``ensemble_steady_test`` by a trend
+    and ``rule.ensemble_gate`` is set (the default): each run flat within its own
+    resolution, the ensemble still rising (its cost columns stay: the runs were run). An
+    ensemble with no common window or no fit has no test, and stands on its runs
+    (``ensemble_reason`` says which).
     """
     rule_split = (SteadyRule() if rule is None else rule).ratio_split
     gate = (SteadyRule() if rule is None else rule).ensemble_gate
@@ -210,6 +222,7 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     n_steady = np.zeros(shape, dtype=np.int64)
     spread = np.full(shape, np.nan)
     ens = {n: np.full(shape, np.nan) for n in ENSEMBLE_VARIABLES}
+    ens_reason = np.full(shape, "n/a", dtype=object)
     groups = {}
     for r in runs:
         i, j = _index(ratios, float(r["ratio"]), rtol), MODES.index(r["mode"])
@@ -223,19 +236,27 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
         if not ok or (ratios[i] < rule_split and len(group) > 1
                       and len(ok) < min(min_ensemble, len(group))):
             continue
+        refused = False
         if len(ok) >= 2:
-            for name, v in ensemble_entry(ok, rule).items():
+            e = ensemble_entry(ok, rule)
+            ens_reason[i, j] = e.pop("ensemble_reason")
+            for name, v in e.items():
                 ens[name][i, j] = v
-            if gate and not ens["ensemble_steady"][i, j] > 0.5:
-                continue
-        for g in ok:
-            g["in_table"] = True
+            # only a trend refuses: without a common window or a fit there is no test
+            refused = gate and ens_reason[i, j] == "trend"
+        if not refused:
+            for g in ok:
+                g["in_table"] = True
         for name, (attr, _, _) in RUN_VARIABLES.items():
+            if refused and name not in COSTS:
+                continue
             vals = [_value(g, attr) for g in ok]
             if name in ("wall_seconds", "steps"):
                 data[name][i, j] = float(np.sum(vals))
             else:
                 data[name][i, j] = float(np.mean(vals))
+        if refused:
+            continue
         for what in ("pressure", "force"):
             m, e, sp = ensemble([_value(g, f"steady_mean_{what}") for g in ok],
                                 [_value(g, f"steady_sem_{what}") for g in ok])
@@ -249,11 +270,14 @@ def collect(run_paths, rule=None, rtol=1e-6, min_ensemble=MIN_ENSEMBLE):
     ds["n_runs"] = (("ratio", "mode"), n_runs, {"units": "1", "long_name": "run files"})
     ds["n_steady"] = (("ratio", "mode"), n_steady, {
         "units": "1", "long_name": "runs that passed the steady-state test (the entry rests "
-                                   "on these only)"})
+                                   "on these only, or on none where the ensemble gate "
+                                   "refuses their mean curve)"})
     ds["seed_spread_pressure"] = (("ratio", "mode"), spread, {
         "units": "Pa", "long_name": "standard deviation of the steady runs' means (seeds)"})
     for name, (units, long_name) in ENSEMBLE_VARIABLES.items():
         ds[name] = (("ratio", "mode"), ens[name], {"units": units, "long_name": long_name})
+    ds["ensemble_reason"] = (("ratio", "mode"), ens_reason.astype(str),
+                             {"units": ENSEMBLE_REASON[0], "long_name": ENSEMBLE_REASON[1]})
     ds = ds.assign_coords(
         run_file=("run", [r["path"] for r in runs], {"units": "1"}),
         run_ratio=("run", np.array([float(r["ratio"]) for r in runs]), {"units": "1"}),

@@ -27,14 +27,20 @@ def seeds_at(ratio, sweep, mode=None):
     packing the point needs) for a profile's sweep section: a point listed in point_seeds
     (for its modes, default both) its own list, else sweep.seeds below seeds_below (default
     1) and at seed_ratios, else [0]."""
+    if mode is None:  # every packing the point's runs need: the union over its modes
+        push = any(math.isclose(float(ratio), float(r)) for r in sweep.get("push_ratios", []))
+        both = set(seeds_at(ratio, sweep, "growth")) | (
+            set(seeds_at(ratio, sweep, "push")) if push else set())
+        return sorted(both)
     for p in sweep.get("point_seeds", []):
-        if math.isclose(float(ratio), float(p["ratio"])) and (
-                mode is None or mode in p.get("modes", ("growth", "push"))):
+        if math.isclose(float(ratio), float(p["ratio"])) and \
+                mode in p.get("modes", ("growth", "push")):
             return [int(k) for k in p["seeds"]]
     seeds = [int(k) for k in sweep.get("seeds", [0])]
     ensemble = float(ratio) < float(sweep.get("seeds_below", 1.0)) or any(
         math.isclose(float(ratio), float(r)) for r in sweep.get("seed_ratios", []))
     return seeds if ensemble else [0]
+
 
 STEP_TOKEN = {"gershgorin": "s", "spectral": "sp"}
 STEP_KIND = {v: k for k, v in STEP_TOKEN.items()}
@@ -107,7 +113,16 @@ class SweepPlan:
         sw = config["sweep"]
         # committed run files (sweep.stored_runs): a run found there is an input, not a job
         self.stored_runs = sw.get("stored_runs")
-        # seeds are read where needed (seeds_at); only their ratios are checked here
+        # seeds are read where needed (seeds_at); only their ratios are checked here, and
+        # that point_seeds gives a (ratio, mode) one list
+        seen = []
+        for p in sw.get("point_seeds", []):
+            for m in p.get("modes", ("growth", "push")):
+                if any(math.isclose(float(p["ratio"]), r) and m == mm for r, mm in seen):
+                    raise ValueError(f"sweep.point_seeds: ratio {float(p['ratio']):g} "
+                                     f"({m}) is listed twice (one list of seeds per point "
+                                     f"and mode)")
+                seen.append((float(p["ratio"]), m))
         for key, rs in (("seed_ratios", sw.get("seed_ratios", [])),
                         ("point_seeds", [p["ratio"] for p in sw.get("point_seeds", [])])):
             for r in (float(x) for x in rs):
@@ -153,9 +168,11 @@ class SweepPlan:
 
     # ---- the sweep
     def seeds_at(self, ratio, mode=None):
-        """Packings (sample.seed values) of a sweep point: an ensemble below seeds_below,
-        where one packing's grains decide the answer, and at sweep.seed_ratios (a point
-        whose seed spread is measured); the profile's own packing (seed 0) elsewhere."""
+        """Packings (sample.seed values) of a sweep point (mode None: every packing its runs
+        need): sweep.point_seeds where it lists the point (and mode), else an ensemble below
+        seeds_below, where one packing's grains decide the answer, and at sweep.seed_ratios
+        (a point whose seed spread is measured); the profile's own packing (seed 0)
+        elsewhere."""
         return seeds_at(ratio, self.config["sweep"], mode)
 
     def density_scale_at(self, ratio, velocity=None):

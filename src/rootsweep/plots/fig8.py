@@ -48,8 +48,11 @@ def _ensemble_label(sweep, ratio, mode):
     m, e = float(sub["mean_pressure"]) * 1e-6, float(sub["sem_pressure"]) * 1e-6
     k, n = int(sub["n_steady"]), int(sub["n_runs"])
     if not np.isfinite(m):
-        return f"; none of {n} steady" if k == 0 else \
-            f"; {k} of {n} steady: too few for an ensemble"
+        if k == 0:
+            return f"; none of {n} steady"
+        if "ensemble_steady" in sub and float(sub["ensemble_steady"]) == 0.0:
+            return f"; {k} of {n} steady, refused as an ensemble"
+        return f"; {k} of {n} steady: too few for an ensemble"
     return f"; ensemble {m:.3g} $\\pm$ {e:.2g} MPa ({k} of {n} steady)"
 
 
