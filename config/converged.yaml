@@ -117,7 +117,7 @@ sweep:
   # growth-vs-push saving there carry a seed spread, not one packing's number
   seed_ratios: [6.8]
   # six growth packings at 0.1 (push keeps three): one packing's 15 D50 window resolves a
-  # trend only to ~270 %, the ensemble test's resolution shrinks as 1/sqrt(n) (138 % with
+  # trend only to 204-302 %, the ensemble test's resolution shrinks as 1/sqrt(n) (138 % with
   # three; README, "Steady state you can trust")
   point_seeds: [{ratio: 0.1, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]}]
   stored_runs: docs/reproduction/converged/runs

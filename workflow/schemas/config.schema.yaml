@@ -55,7 +55,7 @@ properties:
       seed_ratios: {type: array, items: {type: number, exclusiveMinimum: 0}, description: "points at or above seeds_below that are seed ensembles too (their seed spread measured); each must be one of sweep.ratios (default none)"}
       point_seeds:
         type: array
-        description: "points with their own packings (growth and push alike unless modes says), before seeds / seed_ratios: e.g. six packings at 0.1, where one packing's window resolves a trend only to ~270 % and the ensemble test's resolution shrinks as 1/sqrt(n)"
+        description: "points with their own packings (growth and push alike unless modes says), before seeds / seed_ratios: e.g. six packings at 0.1, where one packing's window resolves a trend only to 204-302 % and the ensemble test's resolution shrinks as 1/sqrt(n)"
         items:
           type: object
           additionalProperties: false
