@@ -19,7 +19,7 @@ D50 = 1e-3
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
               n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None, sector="full",
-              noise=None):
+              noise=None, travel_windows=3.0):
     """A run file as ``rootsweep penetrate`` writes it (raw series only).
 
     The force (growth: tip; push: tip + shaft) rises over the first quarter of the records,
@@ -32,7 +32,8 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
     travel + below_end; default one D_root); ``sector`` 'quarter': a quarter chamber's file
     (the forces a quarter of the body's ``force``, the pressure the same); ``noise``: a
     relative series added to the plateau instead of the alternating pattern (length n_time
-    - n_time // 4)."""
+    - n_time // 4); ``travel_windows``: the travel in steady-test minimum windows (3 by
+    default; the plateau, the last 3/4 of it, passes its own test from 4/3 on)."""
     rng = np.random.default_rng(seed)
     d_root = ratio * D50
     area = math.pi * d_root ** 2 / 4
@@ -41,7 +42,7 @@ def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=N
         mean_tip_contact_force = force / 3.0
     if D_chamber is None:
         D_chamber = max(20 * d_root, 136 * D50)
-    travel = 3.0 * (d_root if ratio >= 1.0 else 10.0 * D50)
+    travel = travel_windows * (d_root if ratio >= 1.0 else 10.0 * D50)
     t = np.linspace(0.0, travel / velocity, n_time)
     depth = velocity * t
     k = n_time // 4

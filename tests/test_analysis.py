@@ -258,6 +258,7 @@ def test_ensemble_gate_refuses_an_entry_whose_mean_curve_rises(tmp_path):
     assert str(g["ensemble_reason"].values) == "trend"
     # the cost columns stay: the runs were run
     assert float(g["wall_seconds"]) == pytest.approx(60.0) and float(g["particles"]) == 5000
+    assert float(g["inertial_number"]) == pytest.approx(1e-3)  # the set-up's, not refused
     from rootsweep.report import ensemble_rows, sweep_rows
     (row,) = sweep_rows(ds)
     assert row[:4] == ("6.8", "growth", "6 / 8", "refused as an ensemble")
@@ -272,6 +273,22 @@ def test_ensemble_gate_refuses_an_entry_whose_mean_curve_rises(tmp_path):
     assert float(off["mean_force"].sel(ratio=6.8, mode="growth")) == pytest.approx(
         np.mean(off["run_mean_force"].values[steady]))
     assert list(off["in_table"].values) == list(steady)
+
+
+def test_an_ensemble_without_a_common_window_stands_on_its_runs(tmp_path):
+    """Two steady packings whose windows share no depth (one stops at 1.5 D_root, the other's
+    plateau starts at 2 D_root) cannot be tested as an ensemble: 'no common window', and the
+    entry is their mean, gate or not (only a trend refuses)."""
+    runs = [write_run(tmp_path / "short.h5", "growth", 6.8, 2.0, run_seed=0,
+                      travel_windows=1.5),
+            write_run(tmp_path / "long.h5", "growth", 6.8, 3.0, run_seed=1,
+                      travel_windows=8.0)]
+    ds = collect(runs)
+    g = ds.sel(ratio=6.8, mode="growth")
+    assert int(g["n_steady"]) == 2
+    assert str(g["ensemble_reason"].values) == "no common window"
+    assert float(g["ensemble_window"]) == 0.0 and float(g["ensemble_steady"]) == 0.0
+    assert float(g["mean_force"]) == pytest.approx(2.5) and ds["in_table"].values.all()
 
 
 def test_unsteady_runs_stay_out_of_the_table(tmp_path):

@@ -171,9 +171,11 @@ ENSEMBLE_REASON = ("1", "why the steady runs' mean curve failed the steady test 
                         "entry is refused with steady.ensemble_gate; no common window, no "
                         "fit: not testable, the entry stands on its runs); steady where it "
                         "passed, n/a with fewer than two steady runs")
-#: an entry's cost, kept where the ensemble gate refuses its value (the runs were run)
+#: an entry's cost and set-up, kept where the ensemble gate refuses its value (the runs
+#: were run; the inertial number is the set-up's: velocity, D_root, D50 and the sample
+#: pressure, not the refused tip pressure)
 COSTS = ("wall_seconds", "steps", "particles", "particle_steps_per_s", "D_root", "D50",
-         "D_chamber", "velocity", "sector_fraction")
+         "D_chamber", "velocity", "sector_fraction", "inertial_number")
 
 
 def ensemble_entry(group, rule=None):
