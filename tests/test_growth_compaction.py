@@ -299,3 +299,24 @@ def test_low_friction_growth_from_its_ratio():
     c.run()
     assert c.stages[0][0] == "radius growth" and c.stages[0][1] == 2.5
     assert c.stages[1][0] == "compaction" and c.stages[1][1] == 2.5
+
+
+def test_a_blow_up_while_growing_names_the_growth_rate():
+    """A radius growth of 50 % per increment (growth_rate_loose 0.01 x growth_every 50)
+    overlaps grains by more than the allowed half radius at once: the compaction stops with
+    the system's blow-up message plus the growth's cause and keys (the rate it ran at, and
+    the per-shell watch for a refined packing that watches the mean)."""
+    from rootsweep.dem.system import InstabilityError
+    smp = _refined_slab(0.05, 0.75, growth_rate_loose=0.01, growth_every=50)
+    with pytest.raises(InstabilityError) as e:
+        S.Compaction(smp).run()
+    msg = str(e.value)
+    assert "blew up" in msg and "During the radius growth" in msg
+    assert "compaction.growth_rate_loose = 0.01" in msg
+    assert "growth_shells_from_ratio <= 3" in msg
+    shells = _refined_slab(0.05, 0.75, growth_rate_loose=0.01, growth_every=50,
+                           growth_shells_from_ratio=1.0)
+    with pytest.raises(InstabilityError) as e:
+        S.Compaction(shells).run()
+    assert "Lower compaction.growth_rate_loose." in str(e.value)
+    assert "growth_shells_from_ratio" not in str(e.value)

@@ -286,6 +286,27 @@ def growth_coordination(s, smp):
     return float(np.max(z[n > 0] / n[n > 0]))
 
 
+def growth_blow_up_hint(smp, scale, z):
+    """What a blow-up during the radius growth points to (the step is the full-size grains'
+    at the current radii, so the time step is rarely the cause): the growth outpacing the
+    contacts, with the rate it ran at and the key that slows it. Measured: a 40 D_root
+    refined packing at 6.8 (6 D50 far field) blew up at step 3,825 at the loose rate, its mean
+    coordination below 1; with the per-shell watch it grew through (and at 15, 3,756 steps)."""
+    c = smp["compaction"]
+    loose = z < 1.0
+    rate_key = "growth_rate_loose" if loose else "growth_rate"
+    hint = (f"During the radius growth (scale {scale:.4f}, watched coordination {z:.2f}, "
+            f"at compaction.{rate_key} = {c[rate_key]:g}): the grains grew faster than "
+            f"their contacts relax. Lower compaction.{rate_key}")
+    it = smp.get("intruder") or {}
+    if loose and smp.get("refinement") and not by_shells(smp):
+        hint += (f", or set compaction.growth_shells_from_ratio <= {float(it.get('ratio', 0)):g}"
+                 f" (the growth then slows once any refinement shell touches, not the mean "
+                 f"of all grains: coarse shells jam while the fine core keeps the mean below "
+                 f"1)")
+    return hint + "."
+
+
 def round_chunks(smp):
     """Chunks held at each friction before it is lowered: compaction.long_round_chunks for a
     refined packing with D_root/D50 at or above compaction.long_rounds_from_ratio, else
@@ -394,7 +415,10 @@ class Compaction:
         rate = c["growth_rate_loose"] if z < 1.0 else c["growth_rate"]
         st["scale"] = scale = min(1.0, st["scale"] * (1.0 + rate * every))
         s.set_radii(self.full * scale)
-        s.run(every)
+        try:
+            s.run(every)
+        except InstabilityError as e:
+            raise InstabilityError(f"{e} {growth_blow_up_hint(self.smp, scale, z)}") from e
         if (s.steps - st["steps0"]) % c["chunk"] < every:
             ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
                                           self.smp["unbalanced_tol"], servo_walls(self.smp))
