@@ -154,3 +154,44 @@ def test_two_folders_are_two_series(tmp_path):
     assert ok[by["rounds"]] and not ok[by["low_friction"]]
     md = width.width_markdown(ds)
     assert "| rounds | 20 -> 40 |" in md and "| low_friction | 20 -> 40 |" in md
+
+
+def test_a_width_whose_packings_mean_curve_rises_takes_no_part_in_a_verdict(tmp_path):
+    """The sweep's ensemble gate on a width: six packings at 40 D_root share a 12 % rise under
+    AR(1) noise of 8 % (the noise of test_analysis' gate test), each flat within its own
+    resolution, their mean curve not; beside one flat packing at 20 D_root. With the gate
+    (default) the 40 D_root width is refused and the pair has no verdict; without it the
+    pair is judged (every packing steady; -2.2 +/- 6.2 %, apart with the 95 % interval: the
+    one 20 D_root packing carries the six's spread)."""
+    import numpy as np
+    from rootsweep.analysis.runs import run_result
+    from rootsweep.analysis.steady_state import SteadyRule
+    rng = np.random.default_rng(4)
+
+    def ar(m, s, phi=0.9):
+        e, x = np.zeros(m), 0.0
+        for i in range(m):
+            x = phi * x + rng.normal() * s * math.sqrt(1 - phi ** 2)
+            e[i] = x
+        return e
+
+    ramped = [_run(tmp_path / "s" / f"w40_{k}.h5", 3.0, 40, seed=k, ramp=0.12, noise=ar(90, 0.08))
+              for k in range(8)]
+    ramped = [p for p in ramped if run_result(p)["steady"]]
+    assert len(ramped) >= 2
+    runs = [_run(tmp_path / "s" / "w20.h5", 3.0, 20)] + ramped
+    ds = width.width_dataset(runs)
+    w = list(ds["width_size_width_D_root"].values)
+    i40 = w.index(40.0)
+    assert str(ds["width_size_ensemble_reason"].values[i40]) == "trend"
+    assert bool(ds["width_size_refused"].values[i40])
+    assert str(ds["width_size_ensemble_reason"].values[w.index(20.0)]) == "n/a"
+    assert bool(ds["width_check_refused"].values[0])
+    assert not bool(ds["width_check_converged"].values[0])
+    md = width.width_markdown(ds)
+    assert "**refused**, trend: +" in md and "a width refused as an ensemble" in md
+    off = width.width_dataset(runs, SteadyRule(ensemble_gate=False))
+    assert not bool(off["width_size_refused"].values[i40])
+    assert bool(off["width_check_every_steady"].values[0])
+    assert not bool(off["width_check_refused"].values[0])
+    assert off["width_check_rel_diff"].values[0] == pytest.approx(-0.022, abs=0.001)

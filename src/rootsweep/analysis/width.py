@@ -16,7 +16,10 @@ the verdict says so (``sigma_from``).
 Verdict (the chamber study's successive-size rule, issue 12): two successive widths of one
 boundary type, every packing at both steady, within ``tol`` (5 %) of the wider one with the
 95 % interval included: |p_w - p_w2| / p_w2 + 1.96 sigma_d <= tol. The converged width is the
-narrower one of the first such pair.
+narrower one of the first such pair. A width of two or more steady packings whose mean curve
+fails ``ensemble_steady_test`` by a trend (the sweep's ensemble gate, ``steady.ensemble_gate``)
+takes no part in a verdict: each packing flat within its own resolution, their mean still
+rising over the depths they share.
 
 Beside the steady means each run's mean over the group's common depth window (from the
 latest steady start to the shortest travel): the same depths for every width, so a start-up
@@ -34,8 +37,8 @@ from .. import store
 from ..scenes.refinement import largest_scale
 from .bracket import WALLS
 from .chamber import Z95
-from .runs import run_result, window_mean
-from .steady_state import SteadyRule
+from .runs import run_result, series, window_mean
+from .steady_state import SteadyRule, ensemble_steady_test
 
 # what makes runs of different widths the same scene (run attributes)
 SCENE_KEYS = ("mode", "ratio", "walls", "H_chamber", "velocity", "representation", "safety",
@@ -153,20 +156,48 @@ def width_sizes(rows):
     return out
 
 
+def width_ensembles(runs, sizes, rule=None):
+    """Each width's steady packings as an ensemble (``steady_state.ensemble_steady_test``,
+    the sweep's gate): their mean curve over their common window. Adds to every size
+    ensemble_reason ('steady', 'trend', 'no common window', 'no fit'; 'n/a' below two steady
+    packings), ensemble_trend, ensemble_trend_ci, ensemble_window_D_root, and refused: the
+    mean curve trends and ``rule.ensemble_gate`` is set (the width then takes no part in a
+    verdict: each packing flat within its own resolution, their mean still rising)."""
+    rule = SteadyRule() if rule is None else rule
+    for s in sizes:
+        ok = [r for r in runs if r["group"] == s["group"] and
+              r["width_D_root"] == s["width_D_root"] and r["steady"]]
+        s.update(ensemble_reason="n/a", ensemble_trend=math.nan, ensemble_trend_ci=math.nan,
+                 ensemble_window_D_root=math.nan, refused=False)
+        if len(ok) < 2:
+            continue
+        d_root = ok[0]["D_root"]
+        e = ensemble_steady_test([series(r["path"]) for r in ok], [r["start"] for r in ok],
+                                 [r["travel"] for r in ok], d_root, d_root / ok[0]["ratio"],
+                                 rule)
+        s.update(ensemble_reason=e["reason"] or "steady", ensemble_trend=float(e["trend"]),
+                 ensemble_trend_ci=float(e["trend_ci"]),
+                 ensemble_window_D_root=float(e["window_D_root"]),
+                 refused=bool(rule.ensemble_gate and e["reason"] == "trend"))
+    return sizes
+
+
 def width_checks(sizes, tol=0.05):
-    """Successive widths of each group: (p_w - p_w2) / p_w2, its sigma, the verdict."""
+    """Successive widths of each group: (p_w - p_w2) / p_w2, its sigma, the verdict (none
+    where a width is refused as an ensemble: ``width_ensembles``)."""
     out = []
     for g in sorted({s["group"] for s in sizes}):
         mine = sorted((s for s in sizes if s["group"] == g), key=lambda s: s["width_D_root"])
         for a, b in zip(mine, mine[1:]):
             every = (a["steady_packings"] == a["packings"] and
                      b["steady_packings"] == b["packings"] and a["packings"] > 0 and
-                     b["packings"] > 0)
+                     b["packings"] > 0 and not a.get("refused") and not b.get("refused"))
             d = (a["pressure"] - b["pressure"]) / b["pressure"] if every else math.nan
             sd = (math.hypot(a["sigma"], b["sigma"]) / b["pressure"]) if every else math.nan
             ok = bool(every and np.isfinite(d) and abs(d) + Z95 * sd <= tol)
             out.append(dict(group=g, width=a["width_D_root"], width_to=b["width_D_root"],
                             rel_diff=d, rel_diff_sigma=sd, every_steady=every, converged=ok,
+                            refused=bool(a.get("refused") or b.get("refused")),
                             sigma_from=f"{a['sigma_from']} / {b['sigma_from']}"))
     return out
 
@@ -175,7 +206,7 @@ def width_dataset(paths, rule=None, tol=0.05):
     """The runs (dim width_run), the widths (dim width_size) and the checks (dim
     width_check) as variables width_run_*, width_size_*, width_check_* (attrs width_tol)."""
     runs = width_runs(list(paths), rule)
-    sizes = width_sizes(runs)
+    sizes = width_ensembles(runs, width_sizes(runs), rule)
     checks = width_checks(sizes, tol)
     ds = xr.Dataset(attrs={"width_tol": float(tol)})
     units = {"pressure": "Pa", "sem": "Pa", "sigma": "Pa", "packing_sd": "Pa",
@@ -203,14 +234,27 @@ def _num(v, fmt):
     return format(v, fmt) if np.isfinite(v) else "-"
 
 
+def _ensemble_cell(s):
+    """The width's ensemble verdict in words (files without it: '-')."""
+    reason = str(s.get("ensemble_reason", "n/a"))
+    if reason in ("n/a", "-"):
+        return "-"
+    tr = (f"{float(s['ensemble_trend']):+.1%} +/- {float(s['ensemble_trend_ci']):.1%} over "
+          f"{float(s['ensemble_window_D_root']):.2f} D_root"
+          if np.isfinite(float(s["ensemble_trend"])) else "")
+    word = {"steady": "steady", "trend": "**refused**, trend"}.get(reason, reason)
+    return f"{word}: {tr}" if tr else word
+
+
 def width_markdown(ds):
     """The report's tables of the stored width series (empty string without any)."""
     if "width_size_width_D_root" not in ds:
         return ""
     tol = float(ds.attrs.get("width_tol", 0.05))
     lines = ["| scene | width [D_root] | grains | packings (steady) | steady mean over the "
-             "packings [MPa] | sigma | mean over the common depths [MPa] |",
-             "|---|---|---|---|---|---|---|"]
+             "packings [MPa] | sigma | mean over the common depths [MPa] | the steady "
+             "packings as an ensemble (trend +/- 95 %, common window) |",
+             "|---|---|---|---|---|---|---|---|"]
     for s in _rows(ds, "width_size"):
         scene = (f"{s['series']}: {s['mode']} at {float(s['ratio']):g}, "
                  f"{WALLS.get(str(s['walls']), s['walls'])}, far field "
@@ -222,7 +266,7 @@ def width_markdown(ds):
             + (f"{p / 1e6:.4g}" if np.isfinite(p) else "-") + " | "
             + (f"{float(s['sigma']) / 1e6:.2g} ({s['sigma_from']})"
                if np.isfinite(float(s["sigma"])) else "-")
-            + f" | {float(s['common_pressure']) / 1e6:.4g} |")
+            + f" | {float(s['common_pressure']) / 1e6:.4g} | {_ensemble_cell(s)} |")
     lines += ["", "| series | run | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
               "from) | travel [D_root] | largest overlap [R] | soil ahead of the tip, porosity "
               "within 0.5 / 1 D_root | compaction's friction [deg] (porosity judged) |",
@@ -245,8 +289,11 @@ def width_markdown(ds):
             d = float(c["rel_diff"])
             diff = f"{d:+.1%} +/- {float(c['rel_diff_sigma']):.1%} ({c['sigma_from']})" \
                 if np.isfinite(d) else "-"
+            refused = bool(c["refused"]) if "refused" in c else False
             verdict = (f"**converged** at {float(c['width']):g} D_root (within {tol:.0%} with "
                        "the 95 % interval)" if bool(c["converged"]) else
+                       "none: a width refused as an ensemble (its packings' mean curve "
+                       "trends)" if refused else
                        ("not every packing steady" if not bool(c["every_steady"])
                         else f"apart by more than {tol:.0%} with the 95 % interval"))
             lines.append(f"| {series.get(int(c['group']), '')} | {float(c['width']):g} -> "

@@ -196,6 +196,13 @@ def draw_widths(ax, sweep, ratio, mode="growth"):
                     mfc="white", ms=6, capsize=3, lw=0.8,
                     label=f"{short}, steady: the profile's slab, far field {far:g} $D_{{50}}$, "
                           f"{series}, {'/'.join(str(x) for x in k[ok])} packings")
+        # a width whose steady packings' mean curve trends (analysis.width.width_ensembles)
+        refused = (sweep["width_size_refused"].values[mine].astype(bool)
+                   if "width_size_refused" in sweep else np.zeros(len(mine), bool)) & ok
+        if refused.any():
+            ax.plot(w[refused], p[refused], "x", color="k", ms=9, mew=1.2,
+                    label=f"{series}: refused as an ensemble (the packings' mean curve "
+                          f"trends)")
         drawn += int(ok.sum())
         if "width_check_group" in sweep:
             for j in range(sweep.sizes["width_check"]):
