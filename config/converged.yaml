@@ -159,7 +159,8 @@ analysis:
   # 20 D_root (19.65 against 16.99 MPa): 20 D_root is not converged at 6.8 (README,
   # "Beyond the paper's chamber"). tip/p039: judged at the tip with the paper's 0.39
   # (compaction.porosity_at: tip; soil 0.387 / 0.388 within 1 D_root at both widths): 40
-  # D_root +5.2 % above 20 D_root (15.38 against 14.62 MPa, one packing each)
+  # D_root +5.2 % above 20 D_root (15.38 against 14.62 MPa, one packing each); seed 0 at 40
+  # D_root climbs on to 18.1 MPa at 5 D_root (not steady; session 31): no verdict
   stored_widths: [docs/reproduction/widths/rounds, docs/reproduction/widths/low_friction,
                   docs/reproduction/widths/tip/p039]
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
