@@ -16,6 +16,16 @@ WALLS = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"]
 D50 = 1e-3
 
 
+def ar1_noise(rng, m, s, phi=0.9):
+    """m values of an AR(1) series of stationary SD s and lag-1 correlation phi (a run's
+    correlated fluctuations: write_run's ``noise``), drawn from rng."""
+    e, x = np.zeros(m), 0.0
+    for i in range(m):
+        x = phi * x + rng.normal() * s * math.sqrt(1 - phi ** 2)
+        e[i] = x
+    return e
+
+
 def write_run(path, mode, ratio, force, sem_force=None, mean_tip_contact_force=None,
               D_chamber=None, velocity=1.0, particles=5000, wall_seconds=10.0, steps=20000,
               n_time=120, seed=0, ramp=0.0, run_seed=0, below_end=None, sector="full",

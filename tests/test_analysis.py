@@ -15,7 +15,7 @@ from rootsweep.analysis import contact_forces as cf
 from rootsweep.analysis import pile_theory, regression, summary
 from rootsweep.analysis.steady_state import SteadyRule
 from rootsweep.analysis.sweep import collect, collect_sensitivity
-from synthetic_results import D50, force_law, write_packing, write_run, write_study
+from synthetic_results import D50, ar1_noise, force_law, write_packing, write_run, write_study
 
 
 # ---- regression (eq. 5) -------------------------------------------------------------------
@@ -241,12 +241,8 @@ def test_ensemble_gate_refuses_an_entry_whose_mean_curve_rises(tmp_path):
     table, and the report says why; with ensemble_gate off it is the six runs' mean."""
     rng = np.random.default_rng(4)
 
-    def ar(m, s, phi=0.9):
-        e, x = np.zeros(m), 0.0
-        for i in range(m):
-            x = phi * x + rng.normal() * s * math.sqrt(1 - phi ** 2)
-            e[i] = x
-        return e
+    def ar(m, s):
+        return ar1_noise(rng, m, s)
 
     runs = [write_run(tmp_path / f"r{k}.h5", "growth", 6.8, 3.0, ramp=0.12, run_seed=k,
                       seed=k, noise=ar(90, 0.08)) for k in range(8)]

@@ -10,7 +10,7 @@ import xarray as xr
 from rootsweep import store
 from rootsweep.analysis import summary, width
 from rootsweep.report import write_report
-from synthetic_results import write_run
+from synthetic_results import ar1_noise, write_run
 
 D_ROOT = 6.8e-3
 AREA = math.pi * D_ROOT ** 2 / 4
@@ -168,12 +168,8 @@ def test_a_width_whose_packings_mean_curve_rises_takes_no_part_in_a_verdict(tmp_
     from rootsweep.analysis.steady_state import SteadyRule
     rng = np.random.default_rng(4)
 
-    def ar(m, s, phi=0.9):
-        e, x = np.zeros(m), 0.0
-        for i in range(m):
-            x = phi * x + rng.normal() * s * math.sqrt(1 - phi ** 2)
-            e[i] = x
-        return e
+    def ar(m, s):
+        return ar1_noise(rng, m, s)
 
     ramped = [_run(tmp_path / "s" / f"w40_{k}.h5", 3.0, 40, seed=k, ramp=0.12, noise=ar(90, 0.08))
               for k in range(8)]
