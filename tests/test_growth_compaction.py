@@ -311,7 +311,8 @@ def test_a_blow_up_while_growing_names_the_growth_rate():
     with pytest.raises(InstabilityError) as e:
         S.Compaction(smp).run()
     msg = str(e.value)
-    assert "blew up" in msg and "During the radius growth" in msg
+    assert "blew up" in msg and "during the radius growth" in msg
+    assert "the time step is rarely the cause" in msg
     assert "compaction.growth_rate_loose = 0.01" in msg
     assert "growth_shells_from_ratio <= 3" in msg
     shells = _refined_slab(0.05, 0.75, growth_rate_loose=0.01, growth_every=50,

@@ -183,11 +183,21 @@ def test_a_width_whose_packings_mean_curve_rises_takes_no_part_in_a_verdict(tmp_
     assert bool(ds["width_size_refused"].values[i40])
     assert str(ds["width_size_ensemble_reason"].values[w.index(20.0)]) == "n/a"
     assert bool(ds["width_check_refused"].values[0])
+    assert bool(ds["width_check_every_steady"].values[0])  # steadiness one by one
     assert not bool(ds["width_check_converged"].values[0])
+    # the difference is shown, the verdict withheld
+    assert ds["width_check_rel_diff"].values[0] == pytest.approx(-0.022, abs=0.001)
     md = width.width_markdown(ds)
     assert "**refused**, trend: +" in md and "a width refused as an ensemble" in md
     off = width.width_dataset(runs, SteadyRule(ensemble_gate=False))
     assert not bool(off["width_size_refused"].values[i40])
-    assert bool(off["width_check_every_steady"].values[0])
     assert not bool(off["width_check_refused"].values[0])
+    assert not bool(off["width_check_converged"].values[0])  # judged: apart
     assert off["width_check_rel_diff"].values[0] == pytest.approx(-0.022, abs=0.001)
+    md_off = width.width_markdown(off)
+    assert "not steady (trend; the ensemble gate off)" in md_off and "**refused**" not in md_off
+    assert "apart by more than 5%" in md_off
+    # a sweep file from before the gate (no ensemble variables) still renders
+    old = ds.drop_vars([v for v in ds if "refused" in v or "ensemble" in v])
+    md_old = width.width_markdown(old)
+    assert "| - |" in md_old and "refused" not in md_old

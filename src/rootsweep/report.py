@@ -531,7 +531,9 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "chamber widths, each width over its packings (`analysis/width.py`). A "
                   "width's sigma is the packing-to-packing spread (the pooled sample SD over "
                   "the widths with two or more packings, over sqrt(n)), not one run's SEM. "
-                  "Converged where two successive widths, every packing steady, lie within "
+                  "Converged where two successive widths, every packing steady and neither "
+                  "width refused as an ensemble (its steady packings' mean curve trending: "
+                  "`steady.ensemble_gate`, the sweep's gate), lie within "
                   f"{float(a.get('width_tol', 0.05)):.0%} of the wider one with the 95 % "
                   "interval included (the chamber study's successive-size rule).", "",
                   wtable.rstrip("\n")]

@@ -297,7 +297,8 @@ def ensemble_test(rows, study, successive_tol=0.05):
     seed 0, the ensemble's, a refinement-test packing of the same kind), the mean of their
     steady means and its sigma, the pooled packing spread / sqrt(n) (``analysis.width``'s
     rule, the run SEM where no width has two steady packings), and the successive-size
-    verdict on those means (every packing at both widths steady). Returns (sizes, checks)."""
+    verdict on those means (every packing at both widths steady; the width series' ensemble
+    gate, analysis.width.width_ensembles, is not applied here). Returns (sizes, checks)."""
     from .width import width_checks, width_sizes
     e = study.get("ensemble") or {}
     if not e:
@@ -328,6 +329,7 @@ def ensemble_test(rows, study, successive_tol=0.05):
     checks = width_checks([dict(s, width_D_root=s["width"]) for s in sizes], successive_tol)
     for c in checks:
         c["series"] = pairs[c["group"]][0] + ", " + pairs[c["group"]][1]
+        c.pop("refused")  # no ensemble test here (width_ensembles): not stored as passed
     return sizes, checks
 
 

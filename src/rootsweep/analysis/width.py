@@ -162,7 +162,9 @@ def width_ensembles(runs, sizes, rule=None):
     ensemble_reason ('steady', 'trend', 'no common window', 'no fit'; 'n/a' below two steady
     packings), ensemble_trend, ensemble_trend_ci, ensemble_window_D_root, and refused: the
     mean curve trends and ``rule.ensemble_gate`` is set (the width then takes no part in a
-    verdict: each packing flat within its own resolution, their mean still rising)."""
+    verdict: each packing flat within its own resolution, their mean still rising). Its
+    packings still count in the group's pooled packing spread (their means scatter as
+    packings do; the trend is the ensemble's, not the spread's)."""
     rule = SteadyRule() if rule is None else rule
     for s in sizes:
         ok = [r for r in runs if r["group"] == s["group"] and
@@ -183,21 +185,24 @@ def width_ensembles(runs, sizes, rule=None):
 
 
 def width_checks(sizes, tol=0.05):
-    """Successive widths of each group: (p_w - p_w2) / p_w2, its sigma, the verdict (none
-    where a width is refused as an ensemble: ``width_ensembles``)."""
+    """Successive widths of each group: (p_w - p_w2) / p_w2, its sigma (where every packing
+    at both is steady: ``every_steady``), the verdict (none where a width is refused as an
+    ensemble, ``refused``: ``width_ensembles``)."""
     out = []
     for g in sorted({s["group"] for s in sizes}):
         mine = sorted((s for s in sizes if s["group"] == g), key=lambda s: s["width_D_root"])
         for a, b in zip(mine, mine[1:]):
             every = (a["steady_packings"] == a["packings"] and
                      b["steady_packings"] == b["packings"] and a["packings"] > 0 and
-                     b["packings"] > 0 and not a.get("refused") and not b.get("refused"))
+                     b["packings"] > 0)
+            refused = bool(a.get("refused") or b.get("refused"))
             d = (a["pressure"] - b["pressure"]) / b["pressure"] if every else math.nan
             sd = (math.hypot(a["sigma"], b["sigma"]) / b["pressure"]) if every else math.nan
-            ok = bool(every and np.isfinite(d) and abs(d) + Z95 * sd <= tol)
+            # a refused width's difference is shown, but gives no verdict
+            ok = bool(every and not refused and np.isfinite(d) and abs(d) + Z95 * sd <= tol)
             out.append(dict(group=g, width=a["width_D_root"], width_to=b["width_D_root"],
                             rel_diff=d, rel_diff_sigma=sd, every_steady=every, converged=ok,
-                            refused=bool(a.get("refused") or b.get("refused")),
+                            refused=refused,
                             sigma_from=f"{a['sigma_from']} / {b['sigma_from']}"))
     return out
 
@@ -242,7 +247,13 @@ def _ensemble_cell(s):
     tr = (f"{float(s['ensemble_trend']):+.1%} +/- {float(s['ensemble_trend_ci']):.1%} over "
           f"{float(s['ensemble_window_D_root']):.2f} D_root"
           if np.isfinite(float(s["ensemble_trend"])) else "")
-    word = {"steady": "steady", "trend": "**refused**, trend"}.get(reason, reason)
+    if reason == "trend":
+        word = ("**refused**, trend" if bool(s.get("refused", True))
+                else "not steady (trend; the ensemble gate off)")
+    elif reason == "steady":
+        word = "steady"
+    else:  # no common window / no fit: no test, the packings' verdicts stand
+        word = f"not tested ({reason}): the packings' verdicts stand"
     return f"{word}: {tr}" if tr else word
 
 

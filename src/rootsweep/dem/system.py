@@ -520,13 +520,15 @@ class System(ParticleViews):
         vmax = float(np.nanmax(np.abs(self.vel))) if self.vel.size else 0.0
         if self.intr[I_ACTIVE] != 0.0 and self.intr[I_VTIP] != 0.0:
             what += self._intruder_causes()
-        raise InstabilityError(
+        err = InstabilityError(
             f"the run blew up at step {self.steps} (t = {self.time:.4e} s): {what}. "
             f"dt = {self.dt:.3e} s, critical step of the current network {crit}, largest "
             f"grain velocity {vmax:.3e} m/s, largest wall speed "
             f"{float(np.max(np.abs(self.walls.vel))):.3e} m/s. Likely cause: the time step "
             f"is too large (lower dt or the safety factor) or a wall/intruder moves too fast "
             f"for the contact stiffness (lower the velocity).")
+        err.blow_up = True  # a deep overlap or a non-finite state (scenes read the cause)
+        raise err
 
     def _intruder_causes(self):
         """The two causes of a deep overlap in a penetration, with their sizes: the speed of

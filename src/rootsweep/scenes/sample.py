@@ -295,11 +295,11 @@ def growth_blow_up_hint(smp, scale, z):
     c = smp["compaction"]
     loose = z < 1.0
     rate_key = "growth_rate_loose" if loose else "growth_rate"
-    hint = (f"During the radius growth (scale {scale:.4f}, watched coordination {z:.2f}, "
-            f"at compaction.{rate_key} = {c[rate_key]:g}): the grains grew faster than "
-            f"their contacts relax. Lower compaction.{rate_key}")
+    hint = (f"But during the radius growth (scale {scale:.4f}, watched coordination {z:.2f}, "
+            f"at compaction.{rate_key} = {c[rate_key]:g}) the time step is rarely the cause: "
+            f"the grains grew faster than their contacts relax. Lower compaction.{rate_key}")
     it = smp.get("intruder") or {}
-    if loose and smp.get("refinement") and not by_shells(smp):
+    if loose and smp.get("refinement") and it.get("ratio") and not by_shells(smp):
         hint += (f", or set compaction.growth_shells_from_ratio <= {float(it.get('ratio', 0)):g}"
                  f" (the growth then slows once any refinement shell touches, not the mean "
                  f"of all grains: coarse shells jam while the fine core keeps the mean below "
@@ -418,6 +418,8 @@ class Compaction:
         try:
             s.run(every)
         except InstabilityError as e:
+            if not getattr(e, "blow_up", False):  # a time-step or chain error: not the growth's
+                raise
             raise InstabilityError(f"{e} {growth_blow_up_hint(self.smp, scale, z)}") from e
         if (s.steps - st["steps0"]) % c["chunk"] < every:
             ok, sig, ub = is_equilibrated(s, self.smp["pressure"], self.smp["stress_tol"],
