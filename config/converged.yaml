@@ -106,7 +106,14 @@ penetration:
   # window of 2 D_root, which at 6.8 first passes at 3.9 D_root (long6's series replayed)
   max_travel: {per_root: 5.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0,
                ratio_split: 3.0}
-  stop: {check_every: 10, min_travel_root: 2.0, min_travel_d50: 15.0, ratio_split: 3.0}
+  # confirm_root 1 / confirm_d50 10 (new; the committed runs under stored_runs were made without
+  # it, and the report marks those that stopped at a first pass): a run stops only at a
+  # passing check 1 D_root (10 D50) beyond its first. Measured: seed 0 at 40 D_root and 0.39
+  # first passed at 3.34 D_root and then climbed 20 % to 5 D_root (widths/tip/p039/); replayed,
+  # the confirmed rule never stops it, and stops the 6 D_root plateau (plateau/long6) at
+  # 5.68 D_root within 1 % of its full mean (tests/test_steady_state.py)
+  stop: {check_every: 10, min_travel_root: 2.0, min_travel_d50: 15.0, ratio_split: 3.0,
+         confirm_root: 1.0, confirm_d50: 10.0}
 sweep:
   # 0.5, 1.5 and 4.5 beside the issue's list: four points below 1 (three leave the slope one
   # degree of freedom: +/- 3.6 measured) and four above (1 itself belongs to neither regime)

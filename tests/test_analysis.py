@@ -575,3 +575,27 @@ def test_quarter_packings_against_full_packings_as_ensembles(tmp_path):
     assert "2 of 3 quarter and 3 of 3 full runs steady" in notes[0]
     assert "quarter / full - 1 = -9.1% +/- 6.6%" in notes[0]
     assert "(spread 7.1%)" in notes[0] and "(spread 9.1%)" in notes[0]
+
+
+def test_the_run_table_marks_a_stop_at_an_unconfirmed_first_pass(tmp_path):
+    """stop_confirmed per run: 0 for a run its stop rule stopped at the first pass (a file
+    without stop_confirm, as before the rule could confirm, reads as confirm 0), 1 where the
+    pass was confirmed further on, NaN for a run that went to its limit; the report's travel
+    column says "stopped at its first pass" for the first only."""
+    from rootsweep.report import run_rows
+    paths = []
+    for k, (reason, confirm) in enumerate((("steady", None), ("steady", 6.8e-3),
+                                           ("max_travel", 0.0))):
+        p = write_run(tmp_path / f"r{k}.h5", "growth", 6.8, 3.0, run_seed=k, seed=k)
+        with xr.open_dataset(p, engine="h5netcdf") as ds:
+            ds = ds.load()
+        ds.attrs["stop_reason"] = reason
+        if confirm is not None:
+            ds.attrs["stop_confirm"] = confirm
+        paths.append(store.write(ds, p))
+    got = [summary.read_run_attrs(p)["stop_confirmed"] for p in paths]
+    assert got[:2] == [0.0, 1.0] and math.isnan(got[2])
+    ds = collect(paths)
+    rows = {r[3]: r[7] for r in run_rows(ds)}
+    assert rows["0"].endswith("D_root (stopped at its first pass)")
+    assert rows["1"].endswith("D_root") and rows["2"].endswith("D_root")

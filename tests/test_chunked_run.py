@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from rootsweep import config as cfgmod
-from rootsweep.analysis.steady_state import SteadyRule, steady_test
+from rootsweep.analysis.steady_state import SteadyRule, replay_stop, steady_test
 from rootsweep.dem.intruder import I_ZTIP
 from rootsweep.dem.system import ConfigError
-from rootsweep.scenes.penetration import penetrate, stop_rule, travel_limit
+from rootsweep.scenes.penetration import penetrate, stop_confirm, stop_rule, travel_limit
 from rootsweep.scenes.sample import compact
 
 D50 = 1e-3
@@ -201,3 +201,74 @@ def test_spectral_time_step_travels_to_the_limit(tall_sample):
     assert rec["depth"][-1] == pytest.approx(limit, rel=1e-3)
     with pytest.raises(ConfigError, match="time_step"):
         penetrate(_copy(tall_sample), D50, "growth", 1.0, limit, time_step="lanczos")
+
+
+LENIENT = dict(min_travel_root=0.3, trend_tol=1.0, min_records=10)
+
+
+def test_a_first_pass_must_pass_again_further_on(tall_sample):
+    """stop_confirm 0.3 D_root: the run goes on past its first passing check (where the run
+    without confirmation stops, with the same records so far) and stops at the first passing
+    check at least 0.3 D_root deeper, as replay_stop finds on its own series; the first
+    pass's depth is returned."""
+    d_root = RATIO * D50
+    rule = SteadyRule(**LENIENT)
+    kw = dict(record_every=50, walls="lateral_servo", stop_rule=rule, check_every=5)
+    first = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, **kw)
+    late = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root,
+                     stop_confirm=0.3 * d_root, **kw)
+    assert first["stop_reason"] == late["stop_reason"] == "steady"
+    n0, n = len(first["pressure"]), len(late["pressure"])
+    x = late["records"]["depth"]
+    assert n > n0
+    np.testing.assert_array_equal(late["pressure"][:n0], first["pressure"])
+    assert late["stop_first_pass"] == first["stop_first_pass"] == x[n0 - 1]
+    assert x[n - 1] - x[n0 - 1] >= 0.3 * d_root * (1 - 1e-9)
+    assert steady_test(x, late["pressure"], d_root, D50, rule)["steady"]
+    assert replay_stop(x, late["pressure"], d_root, D50, rule, 5, 0.3 * d_root) == (n, n0)
+
+
+def test_a_run_killed_between_its_first_pass_and_its_stop_resumes_to_the_same_stop(
+        tall_sample, tmp_path, monkeypatch):
+    """The first pass's depth is part of the checkpoint: a run that dies at the check after
+    its first pass (the checkpoint written at that pass) resumes to the same stop, bit for bit."""
+    from rootsweep.scenes import penetration as pen
+    d_root = RATIO * D50
+    rule = SteadyRule(**LENIENT)
+    kw = dict(record_every=50, walls="lateral_servo", stop_rule=rule, check_every=5,
+              stop_confirm=0.3 * d_root)
+    whole = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, **kw)
+    real = pen.stop_check
+    seen = []
+
+    def dies_after_the_first_pass(*a):
+        if seen:
+            raise RuntimeError("killed")
+        out = real(*a)
+        if out[1] is not None:
+            seen.append(out[1])
+        return out
+    ckpt = tmp_path / "run.ckpt"
+    monkeypatch.setattr(pen, "stop_check", dies_after_the_first_pass)
+    with pytest.raises(RuntimeError, match="killed"):
+        penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, checkpoint=ckpt,
+                  checkpoint_every=5, checkpoint_key="k", **kw)
+    monkeypatch.setattr(pen, "stop_check", real)
+    again = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, checkpoint=ckpt,
+                      checkpoint_every=5, checkpoint_key="k", **kw)
+    assert again["resumed"] and seen == [whole["stop_first_pass"]]
+    assert again["stop_first_pass"] == whole["stop_first_pass"]
+    np.testing.assert_array_equal(again["pressure"], whole["pressure"])
+    np.testing.assert_array_equal(again["records"]["depth"], whole["records"]["depth"])
+
+
+def test_confirm_travel_by_regime():
+    cfg = cfgmod.validate({"penetration": {"stop": {"confirm_root": 1.0, "confirm_d50": 10.0,
+                                                    "ratio_split": 3.0}}})
+    pen = cfg["penetration"]
+    assert stop_confirm(pen, 6.8e-3, D50) == pytest.approx(6.8e-3)   # 1 D_root above 3
+    assert stop_confirm(pen, 2.6e-3, D50) == pytest.approx(10e-3)    # 10 D50 below
+    assert stop_confirm(cfgmod.validate({"penetration": {}})["penetration"], 6.8e-3, D50) == 0
+    assert stop_rule(pen)[0].ratio_split == 3.0  # the confirm keys are not the test's
+    with pytest.raises(ConfigError, match="confirm_root"):
+        cfgmod.validate({"penetration": {"stop": {"confirm_root": -1.0}}})

@@ -58,7 +58,8 @@ def test_rejects_non_finite():
 
 # ---- the steady-state test (steady_test): a window must be long and trend-free
 
-from rootsweep.analysis.steady_state import SteadyRule, steady_test, trend_test  # noqa: E402
+from rootsweep.analysis.steady_state import (  # noqa: E402
+    SteadyRule, replay_stop, steady_test, trend_test)
 
 D_ROOT, D50 = 6.8e-3, 1e-3
 
@@ -245,10 +246,19 @@ RUN = "growth_r6.8_c136{}_v1_analytic_sp0.8_m1.h5"
 
 def _converged():
     """(steady rule, stop rule) of config/converged.yaml."""
+    steady, stop, _, _ = _converged_stop()
+    return steady, stop
+
+
+def _converged_stop():
+    """(steady rule, stop rule, check_every, penetration section) of config/converged.yaml,
+    read as the penetration reads it (scenes/penetration.py stop_rule)."""
+    from rootsweep import config as cfgmod
+    from rootsweep.scenes.penetration import stop_rule
     cfg = yaml.safe_load((REPO / "config" / "converged.yaml").read_text())
-    stop = dict(cfg["penetration"]["stop"])
-    stop.pop("check_every")
-    return SteadyRule.from_config(cfg["steady"]), SteadyRule.from_config(stop)
+    pen = cfgmod.validate({"penetration": cfg["penetration"]})["penetration"]
+    stop, every = stop_rule(pen)
+    return SteadyRule.from_config(cfg["steady"]), stop, every, pen
 
 
 def _old_rule(rule):
@@ -356,3 +366,37 @@ def test_committed_push_total_climbs_with_its_shaft_and_is_refused(packing):
     r = steady_test(x * d_root, total, d_root, d50, rule)
     assert not r["steady"] and "trend" in r["reason"]
     assert steady_test(x * d_root, tip, d_root, d50, rule)["steady"]
+
+
+P039 = REPO / "docs" / "reproduction" / "widths" / "tip" / "p039"
+
+
+def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
+    """The two committed runs at 6.8 that travelled to their limit without a stop rule,
+    replayed with the converged stop rule (a 2 D_root window, checked every 10 records).
+    Unconfirmed, both stop at their first passing check: the plateau (long6, 6 D_root, flat
+    at 15.7-16.1 MPa) at 3.91 D_root, the climb (seed 0 at 40 D_root and porosity 0.39,
+    13.9 to 18.1 MPa over 1-5 D_root, +20 % across its window) at 3.34 D_root, 5 % below its
+    mean there. Confirmed 1 D_root on, the plateau stops at 5.68 D_root, within 1 % of its
+    full series' steady mean, and the climb never stops (its checks from 3.58 D_root on all
+    fail), so its run goes to the limit, where the analysis calls it not steady."""
+    from rootsweep.scenes.penetration import stop_confirm
+    steady, stop, every, pen = _converged_stop()
+    plateau = _run("long6")
+    with xr.open_dataset(P039 / "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5",
+                         engine="h5netcdf") as ds:
+        climb = (ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"]),
+                 float(ds.attrs["D50"]))
+    for (x, y, d, d50), first_at in ((plateau, 3.91), (climb, 3.34)):
+        n, first = replay_stop(x, y, d, d50, stop, every)
+        assert n == first and x[n - 1] / d == pytest.approx(first_at, abs=0.01)
+    x, y, d, d50 = plateau
+    confirm = stop_confirm(pen, d, d50)
+    assert confirm == pytest.approx(1.0 * d)  # the profile's choice, 1 D_root at 6.8
+    n, first = replay_stop(x, y, d, d50, stop, every, confirm)
+    assert x[n - 1] / d == pytest.approx(5.68, abs=0.01) and x[first - 1] / d < 3.92
+    full = steady_test(x, y, d, d50, stop)["mean"]
+    assert steady_test(x[:n], y[:n], d, d50, stop)["mean"] == pytest.approx(full, rel=0.01)
+    x, y, d, d50 = climb
+    assert replay_stop(x, y, d, d50, stop, every, confirm)[0] is None
+    assert not steady_test(x, y, d, d50, steady)["steady"]

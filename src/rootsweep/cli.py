@@ -262,7 +262,7 @@ def _penetrate(args):
     from . import config as cfgmod
     from . import packing, store
     from .dem.system import ConfigError, check_range
-    from .scenes.penetration import penetrate, stop_rule, travel_limit
+    from .scenes.penetration import penetrate, stop_confirm, stop_rule, travel_limit
     check_range("--ratio", args.ratio, 0, None, lo_open=True)
     src = read_packing(args.packing)
     cfg = cfgmod.validate(json.loads(src.attrs["config"]))
@@ -330,6 +330,7 @@ def _penetrate(args):
                   pen["representation"], pen["chain_spacing"], pen["safety"],
                   pen["density_scale"], pen["inertial_bound"], pen["active_zone"],
                   stop_rule=rule, check_every=check_every, time_step=pen["time_step"],
+                  stop_confirm=stop_confirm(pen, 2.0 * float(s.intr[I_R]), d50),
                   checkpoint=ckpt, checkpoint_every=pen["checkpoint_every"],
                   checkpoint_key=key, sector=cfg["sample"].get("sector", "full"))
     bar.close()
@@ -372,6 +373,8 @@ def _penetrate(args):
         H_chamber=float(src.attrs.get("H_chamber", s.walls.pos[5] - s.walls.pos[4])),
         seed=int(cfg["sample"]["seed"]),
         stop_reason=r["stop_reason"], max_travel=r["max_travel"],
+        stop_first_pass=r["stop_first_pass"],
+        stop_confirm=stop_confirm(pen, r["d_root"], d50),
         tip_start_gap=r["tip_start_gap"],
         particle_steps_per_s=r["particle_steps_per_s"], inertial_number=r["inertial_number"],
         dt=s.dt, walls=pen["walls"], sector=r["sector"], chain_spacing=pen["chain_spacing"],

@@ -275,6 +275,13 @@ def _tip_verdict(sub):
             f"{float(sub['tip_mean_pressure']) / 1e6:.4g} MPa)")
 
 
+def _stop_note(sub):
+    """' (stopped at its first pass)' where the stop rule stopped the run unconfirmed."""
+    if "stop_confirmed" in sub and float(sub["stop_confirmed"]) == 0.0:
+        return " (stopped at its first pass)"
+    return ""
+
+
 def run_rows(ds):
     """Rows (run file, D_root/D50, mode, seed, verdict, trend, window, travel, largest
     overlap, window mean) of the per-run table: every run's steady-state verdict."""
@@ -296,7 +303,7 @@ def run_rows(ds):
                          if "steady_trend_ci" in sub else "") + " %",
                      f"{float(sub['window_D_root']):.2f} D_root / "
                      f"{float(sub['window_D50']):.3g} D50",
-                     f"{float(sub['travel_D_root']):.2f} D_root",
+                     f"{float(sub['travel_D_root']):.2f} D_root" + _stop_note(sub),
                      f"{ovl:.2f}" + (" (> 0.3)" if ovl > 0.3 else ""),
                      f"{float(sub['run_mean_pressure']) / 1e6:.4g} ± "
                      f"{float(sub['run_sem_pressure']) / 1e6:.2g}"))
@@ -489,7 +496,11 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "its 95 % half-width: the test's resolution (a ramp well inside it passes; "
                   "where it exceeds 100 %, below D_root/D50 = 1, the window cannot tell a "
                   "flat series from a steep ramp and its verdict says only that none was "
-                  "seen). A "
+                  "seen). A travel marked \"stopped at its first pass\" ended where the "
+                  "run's stop rule first passed, unconfirmed (a first passing window may be a "
+                  "pause in a slow climb: penetration.stop.confirm_root / confirm_d50 make "
+                  "the rule pass again further on before it stops); the verdict here is the "
+                  "analysis' own test of the stored series either way. A "
                   "largest overlap above 0.3 R is flagged: the soft contacts (Ec = 5e8 Pa) are "
                   "then far from the rigid-grain limit.", "",
                   _table(("run", "D_root/D50", "mode", "seed", "verdict", "trend (± 95 %)",

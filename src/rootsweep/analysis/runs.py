@@ -72,6 +72,10 @@ def run_result(path, rule=None):
         max_overlap=float(np.max(overlap)) if overlap is not None and len(overlap) else math.nan,
         travel=float(depth[-1]), travel_D_root=float(depth[-1]) / d_root,
         travel_D50=float(depth[-1]) / d50)
+    # how the stop rule stopped it (files from before stop_confirm was recorded: confirm 0)
+    confirm = float(attrs.get("stop_confirm", 0.0))
+    attrs["stop_confirmed"] = (float(confirm > 0.0) if attrs.get("stop_reason") == "steady"
+                               else math.nan)
     g = trend_test(depth, shaft, rule.batches) if attrs["mode"] == "push" \
         and shaft is not None else dict(slope=math.nan, slope_se=math.nan)
     # a quarter chamber's shaft is a quarter of the body's (the pressure already divides by

@@ -281,3 +281,44 @@ def ensemble_steady_test(series, starts, ends, d_root, d50, rule=None):
     out["steady"] = not reason
     out["reason"] = reason
     return out
+
+
+def stop_check(depth, y, d_root, d50, rule, confirm=0.0, passed_at=None):
+    """One check of a run's stop rule on its series so far.
+
+    The run may stop where ``steady_test`` passes at this check and passed first at
+    ``passed_at``, at least ``confirm`` [m] of travel ago: a window that passes once may be a
+    pause in a slow climb (seed 0 at D_root/D50 = 6.8, 40 D_root: passed at 3.34 D_root,
+    then rose by 20 % to 5 D_root; docs/reproduction/widths/tip/README.md), and a climb that
+    goes on fails every check a further D_root on. The checks between need not all pass: they
+    test overlapping windows of one series at the rule's level each, and a steady series
+    fails some of them by chance (the 6 D_root plateau run, plateau/long6, fails from 4.44 to
+    5.62 D_root with trends of 6-8 % against a tolerance of 5 %), so requiring every one
+    would stop a steady run only by luck. confirm = 0 stops at the first pass.
+    Returns (stop, passed_at): passed_at the depth of the first passing check (None before
+    one)."""
+    if not steady_test(depth, y, d_root, d50, rule)["steady"]:
+        return False, passed_at
+    here = float(depth[-1])
+    if passed_at is None:
+        passed_at = here
+    return here - passed_at >= confirm * (1.0 - 1e-9), passed_at
+
+
+def replay_stop(depth, y, d_root, d50, rule, check_every, confirm=0.0):
+    """Where a run with this stop rule would have stopped on a stored series.
+
+    Checks every ``check_every`` records as the penetration does (scenes/penetration.py).
+    Returns (stop, first_pass): the number of records the run would hold when it stops
+    (None where it would travel to the series' end) and the record count at the first
+    passing check (None where none passes)."""
+    depth = np.asarray(depth, dtype=float)
+    y = np.asarray(y, dtype=float)
+    passed_at, first = None, None
+    for n in range(check_every, len(y) + 1, check_every):
+        stop, passed_at = stop_check(depth[:n], y[:n], d_root, d50, rule, confirm, passed_at)
+        if passed_at is not None and first is None:
+            first = n
+        if stop:
+            return n, first
+    return None, first

@@ -67,6 +67,11 @@ QUANTITIES = {
     "shaft_force_gradient_se": ("N m-1", "standard error of the shaft force gradient", None,
                                 "shaft_force_gradient_se"),
     "max_overlap": ("1", "largest grain overlap / R over the run", None, "max_overlap"),
+    "stop_confirmed": ("1", "1 where the run's stop rule stopped it at a pass confirmed "
+                       "further on (penetration.stop.confirm_root / confirm_d50), 0 where it "
+                       "stopped at its first pass (unconfirmed: a first passing window may be "
+                       "a pause in a slow climb), NaN where it travelled to its limit", None,
+                       "stop_confirmed"),
     "sector_fraction": ("1", "simulated part of the chamber (sample.sector: 1 the full "
                         "chamber, 0.25 a quarter; on (ratio, mode) the mean over the entry's "
                         "runs)", "sector_fraction", "run_sector_fraction"),

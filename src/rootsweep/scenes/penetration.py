@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from ..analysis.steady_state import SteadyRule, steady_test
+from ..analysis.steady_state import SteadyRule, stop_check
 from ..dem import diagnostics as dg
 from ..dem.intruder import (A_NSHAFT, A_NTIP, A_SHAFT_FX, A_TIP_FX, I_ACTIVE, I_AX, I_AY, I_R,
                             I_VSHAFT, I_VTIP, I_ZTIP, I_ZTOP, NACC, intruder_contacts)
@@ -79,7 +79,21 @@ def stop_rule(pen):
         return None, 0
     st = dict(st)
     every = st.pop("check_every")
+    for k in ("confirm_root", "confirm_d50"):
+        st.pop(k, None)
     return SteadyRule.from_config(st), every
+
+
+def stop_confirm(pen, d_root, d50):
+    """Travel [m] a first pass of the stop rule must be confirmed over (stop_check): the stop
+    section's confirm_root D_root for D_root/D50 >= its ratio_split, confirm_d50 D50 below;
+    0 without a stop section."""
+    st = pen.get("stop")
+    if not st:
+        return 0.0
+    if d_root >= st["ratio_split"] * d50:
+        return float(st.get("confirm_root", 0.0)) * d_root
+    return float(st.get("confirm_d50", 0.0)) * d50
 
 
 def tip_contact_forces(system):
@@ -168,14 +182,17 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
               walls="fixed", pressure=1e5, progress=None, representation="analytic",
               chain_spacing=0.25, safety=None, density_scale=1.0, inertial_bound=0.1,
               active_zone=None, stop_rule=None, check_every=10, time_step=None,
-              checkpoint=None, checkpoint_every=0, checkpoint_key="", sector="full"):
+              stop_confirm=0.0, checkpoint=None, checkpoint_every=0, checkpoint_key="",
+              sector="full"):
     """Drive the intruder of a System (compacted around it) down, at most by `depth`.
 
     Travel until steady: with a stop_rule (analysis.steady_state.SteadyRule), the pressure
-    series is tested every `check_every` records and the run stops as soon as it passes
-    (stop_reason 'steady'); otherwise, or if it never passes, it stops at `depth`
-    (stop_reason 'max_travel'). The run returns raw series only: the steady start, mean,
-    SEM and verdict are the analysis' (analysis/runs.py), which may apply other thresholds.
+    series is tested every `check_every` records and the run stops at the first passing
+    check at least `stop_confirm` [m] beyond the first passing one (0: at the first pass;
+    analysis.steady_state.stop_check; stop_reason 'steady', the first pass's depth in
+    stop_first_pass); otherwise it stops at `depth` (stop_reason 'max_travel'). The run
+    returns raw series only: the steady start, mean, SEM and verdict are the analysis'
+    (analysis/runs.py), which may apply other thresholds.
 
     representation: 'analytic' (cone + cylinder) or 'sphere_chain' (the paper's shaft of
     spheres of diameter D_root at spacing chain_spacing x D_root; the springs of the
@@ -260,7 +277,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
                 sector)
         loop = dict(nsteps_total=int(math.ceil(depth / (velocity * s.dt))), done=0,
                     steps0=s.steps, time0=s.time, dt_now=s.dt, wall_before=0.0,
-                    z0=z0, gap0=gap0, density_scale=density_scale)
+                    z0=z0, gap0=gap0, density_scale=density_scale, passed_at=None)
         rec = {k: [] for k in ("time", "depth", "tip_force", "shaft_force", "tip_contacts",
                                "shaft_contacts", "kinetic_energy", "max_overlap",
                                "frozen_fraction", "wall_stress", "wall_position")}
@@ -272,6 +289,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
     steps0, time0 = loop["steps0"], loop["time0"]
     t0 = time.perf_counter() - loop["wall_before"]
     stop_reason = "max_travel"
+    passed_at = loop.get("passed_at")  # the depth of the first passing check
     s.pressure_context = dict(d_root=d_root, d50=d50, area=area, mode=mode)
     while done < nsteps_total:
         k = min(record_every, nsteps_total - done)
@@ -300,17 +318,20 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         if progress is not None:
             progress(s, rec, nsteps_total, done)
         nrec = len(rec["time"])
-        if checkpoint is not None and checkpoint_every > 0 and nrec % checkpoint_every == 0:
-            loop.update(nsteps_total=nsteps_total, done=done, dt_now=dt_now,
-                        wall_before=time.perf_counter() - t0)
-            ck.save(checkpoint, s, checkpoint_key, loop, rec, tip_forces, tip_time)
         if stop_rule is not None and nrec % check_every == 0:
             force = np.asarray(rec["tip_force"])
             if mode == "push":
                 force = force + np.asarray(rec["shaft_force"])
-            if steady_test(rec["depth"], force / area, d_root, d50, stop_rule)["steady"]:
+            stop, passed_at = stop_check(rec["depth"], force / area, d_root, d50, stop_rule,
+                                         stop_confirm, passed_at)
+            if stop:
                 stop_reason = "steady"
                 break
+        # after the check, so that a run killed here resumes with this record's check done
+        if checkpoint is not None and checkpoint_every > 0 and nrec % checkpoint_every == 0:
+            loop.update(nsteps_total=nsteps_total, done=done, dt_now=dt_now,
+                        wall_before=time.perf_counter() - t0, passed_at=passed_at)
+            ck.save(checkpoint, s, checkpoint_key, loop, rec, tip_forces, tip_time)
     s.pressure_context = None
     wall = time.perf_counter() - t0
     rec = {k: np.asarray(v) for k, v in rec.items()}
@@ -323,6 +344,7 @@ def penetrate(system, d50, mode="growth", velocity=1.0, depth=None, record_every
         records=rec, pressure=force / area, tip_pressure=tip / area,
         total_pressure=total / area, tip_contact_force=tip_forces,
         tip_contact_record=tip_time, stop_reason=stop_reason, max_travel=float(depth),
+        stop_first_pass=math.nan if passed_at is None else float(passed_at),
         tip_start_gap=gap0, system=s, resumed=resumed is not None,
         wall_seconds=wall, steps=s.steps - steps0,
         particle_steps_per_s=s.n * (s.steps - steps0) / wall, d_root=d_root, area=area,

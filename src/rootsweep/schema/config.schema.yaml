@@ -128,7 +128,7 @@ properties:
           bottom_margin_root: {type: number, minimum: 0, default: 1.0, description: "room left below the tip at the end of the travel, in D_root (D_root/D50 >= ratio_split)"}
           bottom_margin_d50: {type: number, minimum: 0, default: 5.0, description: "room left below the tip at the end of the travel, in D50 (D_root/D50 < ratio_split)"}
       stop:
-        description: "travel until steady: every check_every records the pressure series is tested (analysis/steady_state.py, these thresholds) and the run stops once it passes; null: always travel to the limit. The analysis applies its own thresholds (section steady of the workflow config) to the stored series"
+        description: "travel until steady: every check_every records the pressure series is tested (analysis/steady_state.py, these thresholds) and the run stops once it passes (and passes again confirm_root D_root or confirm_d50 D50 further on); null: always travel to the limit. The analysis applies its own thresholds (section steady of the workflow config) to the stored series"
         type: [object, "null"]
         default: null
         additionalProperties: false
@@ -141,6 +141,8 @@ properties:
           trend_tol: {type: number, exclusiveMinimum: 0, default: 0.05}
           min_records: {type: integer, minimum: 3, default: 20}
           batches: {type: integer, minimum: 3, default: 10}
+          confirm_root: {type: number, minimum: 0, default: 0.0, description: "travel in D_root (D_root/D50 >= ratio_split) by which a first pass must be confirmed: the run stops at the first check that passes at least this far beyond the first passing one (analysis/steady_state.py stop_check); 0: stop at the first pass"}
+          confirm_d50: {type: number, minimum: 0, default: 0.0, description: "the same in D50, for D_root/D50 < ratio_split"}
       record_every: {type: integer, minimum: 1, default: 200}
       checkpoint_every: {type: integer, minimum: 0, default: 200, description: "records between checkpoints (<out>.ckpt; a killed run resumes from the last one bit for bit, scenes/checkpoint.py); 0: none"}
       active_zone:
