@@ -111,7 +111,11 @@ penetration:
   # passing check 1 D_root (10 D50) beyond its first. Measured: seed 0 at 40 D_root and 0.39
   # first passed at 3.34 D_root and then climbed 20 % to 5 D_root (widths/tip/p039/); replayed,
   # the confirmed rule never stops it, and stops the 6 D_root plateau (plateau/long6) at
-  # 5.68 D_root within 1 % of its full mean (tests/test_steady_state.py)
+  # 5.68 D_root within 1 % of its full mean (tests/test_steady_state.py). Within the 5 D_root
+  # limit above, a run at 6.8 stops only if it first passes by about 4 D_root and again by 5;
+  # most go to the limit (0.8-1.7 D_root more than the committed runs' first-pass stops at
+  # 3.3-4.2 D_root), and long6 cut at 5 D_root fails the analysis' test on its transient's tail (+7.3 %,
+  # MSER's start at 1.71 D_root) with a mean within 1 % of its 6 D_root one
   stop: {check_every: 10, min_travel_root: 2.0, min_travel_d50: 15.0, ratio_split: 3.0,
          confirm_root: 1.0, confirm_d50: 10.0}
 sweep:

@@ -581,21 +581,29 @@ def test_the_run_table_marks_a_stop_at_an_unconfirmed_first_pass(tmp_path):
     """stop_confirmed per run: 0 for a run its stop rule stopped at the first pass (a file
     without stop_confirm, as before the rule could confirm, reads as confirm 0), 1 where the
     pass was confirmed further on, NaN for a run that went to its limit; the report's travel
-    column says "stopped at its first pass" for the first only."""
+    column says "stopped at its first pass" for the first, and "first passed at x D_root,
+    unconfirmed" for a run that passed once and went on to its limit."""
     from rootsweep.report import run_rows
+    d_root = 6.8e-3  # write_run's D_root at 6.8
     paths = []
-    for k, (reason, confirm) in enumerate((("steady", None), ("steady", 6.8e-3),
-                                           ("max_travel", 0.0))):
+    for k, (reason, confirm, first) in enumerate((
+            ("steady", None, None), ("steady", 6.8e-3, 0.7 * d_root),
+            ("max_travel", 0.0, None), ("max_travel", 6.8e-3, 1.5 * d_root))):
         p = write_run(tmp_path / f"r{k}.h5", "growth", 6.8, 3.0, run_seed=k, seed=k)
         with xr.open_dataset(p, engine="h5netcdf") as ds:
             ds = ds.load()
         ds.attrs["stop_reason"] = reason
         if confirm is not None:
-            ds.attrs["stop_confirm"] = confirm
+            ds.attrs.update(stop_confirm=confirm,
+                            stop_first_pass=math.nan if first is None else first)
         paths.append(store.write(ds, p))
-    got = [summary.read_run_attrs(p)["stop_confirmed"] for p in paths]
-    assert got[:2] == [0.0, 1.0] and math.isnan(got[2])
+    got = [summary.read_run_attrs(p) for p in paths]
+    assert [g["stop_confirmed"] for g in got[:2]] == [0.0, 1.0]
+    assert math.isnan(got[2]["stop_confirmed"]) and math.isnan(got[3]["stop_confirmed"])
+    assert got[3]["stop_first_pass_D_root"] == pytest.approx(1.5)
+    assert math.isnan(got[0]["stop_first_pass_D_root"])
     ds = collect(paths)
     rows = {r[3]: r[7] for r in run_rows(ds)}
     assert rows["0"].endswith("D_root (stopped at its first pass)")
-    assert rows["1"].endswith("D_root") and rows["2"].endswith("D_root")
+    assert rows["1"].endswith(" D_root") and rows["2"].endswith(" D_root")
+    assert rows["3"].endswith("D_root (first passed at 1.50 D_root, unconfirmed)")

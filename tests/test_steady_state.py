@@ -376,10 +376,16 @@ def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
     replayed with the converged stop rule (a 2 D_root window, checked every 10 records).
     Unconfirmed, both stop at their first passing check: the plateau (long6, 6 D_root, flat
     at 15.7-16.1 MPa) at 3.91 D_root, the climb (seed 0 at 40 D_root and porosity 0.39,
-    13.9 to 18.1 MPa over 1-5 D_root, +20 % across its window) at 3.34 D_root, 5 % below its
-    mean there. Confirmed 1 D_root on, the plateau stops at 5.68 D_root, within 1 % of its
-    full series' steady mean, and the climb never stops (its checks from 3.58 D_root on all
-    fail), so its run goes to the limit, where the analysis calls it not steady."""
+    13.9 to 18.1 MPa over 1-5 D_root, +20 % across its window) at 3.34 D_root. Confirmed
+    1 D_root on, the climb never stops (its checks from 3.58 D_root on all fail), so its run
+    goes to the limit, where the analysis calls it not steady; the plateau over its 6 D_root
+    stops at 5.68 D_root, within 1 % of its full series' steady mean. Within the profile's
+    own 5 D_root limit the plateau does not stop (its checks fail from 4.44 to 5.62 D_root),
+    and judged over those 5 D_root it is not steady: +7.3 +/- 4.4 %, p = 0.005, from MSER's
+    start at 1.71 D_root, the transient's tail (which ends near 2.5 D_root) inside the window,
+    with a mean within 1 % of the 6 D_root one. So at 6.8 the confirmed rule stops only a run
+    that first passes by about 4 D_root and passes again by 5, and a 5 D_root series can fail
+    on its transient's tail; the 6 D_root series passes (+4.3 +/- 5.8 %)."""
     from rootsweep.scenes.penetration import stop_confirm
     steady, stop, every, pen = _converged_stop()
     plateau = _run("long6")
@@ -397,6 +403,14 @@ def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
     assert x[n - 1] / d == pytest.approx(5.68, abs=0.01) and x[first - 1] / d < 3.92
     full = steady_test(x, y, d, d50, stop)["mean"]
     assert steady_test(x[:n], y[:n], d, d50, stop)["mean"] == pytest.approx(full, rel=0.01)
+    limit = pen["max_travel"]["per_root"] * d  # the profile's travel at 6.8: 5 D_root
+    k = int(np.searchsorted(x, limit * (1 + 1e-9), side="right"))
+    assert replay_stop(x[:k], y[:k], d, d50, stop, every, confirm) == (None, first)
+    five = steady_test(x[:k], y[:k], d, d50, steady)
+    assert not five["steady"] and five["reason"] == "trend" and five["p_value"] < 0.01
+    assert five["start_depth"] / d < 2.0 and five["mean"] == pytest.approx(full, rel=0.01)
+    assert steady_test(x, y, d, d50, steady)["steady"]
     x, y, d, d50 = climb
+    assert x[-1] == pytest.approx(limit, rel=1e-3)  # the climb ran to this same limit
     assert replay_stop(x, y, d, d50, stop, every, confirm)[0] is None
     assert not steady_test(x, y, d, d50, steady)["steady"]

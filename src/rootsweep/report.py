@@ -276,9 +276,14 @@ def _tip_verdict(sub):
 
 
 def _stop_note(sub):
-    """' (stopped at its first pass)' where the stop rule stopped the run unconfirmed."""
+    """' (stopped at its first pass)' where the stop rule stopped the run unconfirmed; ' (first
+    passed at x D_root, unconfirmed)' where it passed once and the run went on to its limit."""
     if "stop_confirmed" in sub and float(sub["stop_confirmed"]) == 0.0:
         return " (stopped at its first pass)"
+    if "stop_first_pass_D_root" in sub and "stop_confirmed" in sub and \
+            math.isnan(float(sub["stop_confirmed"])) and \
+            math.isfinite(float(sub["stop_first_pass_D_root"])):
+        return f" (first passed at {float(sub['stop_first_pass_D_root']):.2f} D_root, unconfirmed)"
     return ""
 
 

@@ -76,6 +76,7 @@ def run_result(path, rule=None):
     confirm = float(attrs.get("stop_confirm", 0.0))
     attrs["stop_confirmed"] = (float(confirm > 0.0) if attrs.get("stop_reason") == "steady"
                                else math.nan)
+    attrs["stop_first_pass_D_root"] = float(attrs.get("stop_first_pass", math.nan)) / d_root
     g = trend_test(depth, shaft, rule.batches) if attrs["mode"] == "push" \
         and shaft is not None else dict(slope=math.nan, slope_se=math.nan)
     # a quarter chamber's shaft is a quarter of the body's (the pressure already divides by

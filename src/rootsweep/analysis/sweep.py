@@ -72,6 +72,9 @@ QUANTITIES = {
                        "stopped at its first pass (unconfirmed: a first passing window may be "
                        "a pause in a slow climb), NaN where it travelled to its limit", None,
                        "stop_confirmed"),
+    "stop_first_pass_D_root": ("1", "depth of the first check the run's stop rule passed / "
+                               "D_root (NaN: none passed, no stop rule, or a file from "
+                               "before it was recorded)", None, "stop_first_pass_D_root"),
     "sector_fraction": ("1", "simulated part of the chamber (sample.sector: 1 the full "
                         "chamber, 0.25 a quarter; on (ratio, mode) the mean over the entry's "
                         "runs)", "sector_fraction", "run_sector_fraction"),

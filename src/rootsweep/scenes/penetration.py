@@ -91,7 +91,8 @@ def stop_confirm(pen, d_root, d50):
     st = pen.get("stop")
     if not st:
         return 0.0
-    if d_root >= st["ratio_split"] * d50:
+    rule, _ = stop_rule(pen)  # the regime split of the rule the run applies
+    if d_root >= rule.ratio_split * d50:
         return float(st.get("confirm_root", 0.0)) * d_root
     return float(st.get("confirm_d50", 0.0)) * d50
 
