@@ -262,6 +262,35 @@ def test_a_run_killed_between_its_first_pass_and_its_stop_resumes_to_the_same_st
     np.testing.assert_array_equal(again["records"]["depth"], whole["records"]["depth"])
 
 
+def test_push_stops_on_the_push_pressure_tip_plus_shaft(tall_sample, monkeypatch):
+    """In push mode the in-run check tests (tip + shaft) / area, the pressure the run file
+    stores, not the tip's share: every series the check is handed is the stored push pressure
+    up to that record, and replay_stop on the stored series finds the same stop."""
+    from rootsweep.scenes import penetration as pen
+    d_root = RATIO * D50
+    rule = SteadyRule(**LENIENT)
+    real = pen.stop_check
+    handed = []
+
+    def records(depth, y, *a):
+        handed.append(np.array(y))
+        return real(depth, y, *a)
+    monkeypatch.setattr(pen, "stop_check", records)
+    r = penetrate(_copy(tall_sample), D50, "push", 1.0, 3.0 * d_root, record_every=50,
+                  walls="lateral_servo", stop_rule=rule, check_every=5,
+                  stop_confirm=0.3 * d_root)
+    p, n = r["pressure"], len(r["pressure"])
+    assert r["stop_reason"] == "steady" and n % 5 == 0
+    np.testing.assert_allclose(p, r["total_pressure"], rtol=0, atol=0)
+    assert np.any(r["total_pressure"] != r["tip_pressure"])  # the shaft carries load
+    assert [len(y) for y in handed] == list(range(5, n + 1, 5))
+    for y in handed:
+        np.testing.assert_array_equal(y, p[:len(y)])
+    x = r["records"]["depth"]
+    n_stop, n_first = replay_stop(x, p, d_root, D50, rule, 5, 0.3 * d_root)
+    assert n_stop == n and x[n_first - 1] == r["stop_first_pass"]
+
+
 def test_confirm_travel_by_regime():
     cfg = cfgmod.validate({"penetration": {"stop": {"confirm_root": 1.0, "confirm_d50": 10.0,
                                                     "ratio_split": 3.0}}})
