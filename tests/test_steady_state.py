@@ -414,3 +414,60 @@ def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
     assert x[-1] == pytest.approx(limit, rel=1e-3)  # the climb ran to this same limit
     assert replay_stop(x, y, d, d50, stop, every, confirm)[0] is None
     assert not steady_test(x, y, d, d50, steady)["steady"]
+
+
+def test_a_window_start_past_the_transient_passes_the_tall_40_D_root_run():
+    """The tall-slab run at 40 D_root and porosity 0.39 (widths/tip/p039/tall/, 7 D_root of
+    travel): its rise lasts to about 4.5 D_root, and the whole-series MSER starts the window
+    at 2.44 D_root, inside it, so the converged rule refuses the run by its trend (+13 %).
+    With the window's earliest start at 2.5 D_root (steady.min_start_root) MSER, searching
+    from there, starts past the rise (4.17 D_root) and the window passes, its mean higher
+    than the refused one's by the rise it no longer holds (16.4 against 15.9 MPa, about 3 %
+    of 16 MPa, some 5 blocking SEMs). At 5 D_root the same start cannot pass: the window
+    left after MSER is under the rule's 2 D_root or still holds the rise."""
+    steady, _ = _converged()
+    with xr.open_dataset(P039 / "tall" / "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5",
+                         engine="h5netcdf") as ds:
+        x, y, d = ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"])
+    assert steady.min_start_root == 0.0  # the profile's rule starts MSER at the first record
+    whole = steady_test(x, y, d, D50, steady)
+    assert not whole["steady"] and whole["reason"] == "trend"
+    assert 2.0 < whole["start_depth"] / d < 2.5
+    late = dataclasses.replace(steady, min_start_root=2.5)
+    past = steady_test(x, y, d, D50, late)
+    assert past["steady"] and past["start_depth"] / d > 4.0
+    assert past["window_D_root"] >= 2.0 and abs(past["trend"]) < steady.trend_tol
+    assert past["mean"] - whole["mean"] > 3.0 * past["sem"]
+    five = x <= 5.0 * d * (1 + 1e-9)
+    assert not steady_test(x[five], y[five], d, D50, late)["steady"]
+
+
+def test_the_window_start_by_regime_and_past_the_end():
+    """min_start_root applies for D_root/D50 >= ratio_split, min_start_d50 below; the
+    default 0 keeps MSER over the whole series (even where the first depths are negative: a
+    tip that starts above the soil); a start past the last record leaves no window: 'short
+    window', never an error."""
+    rng = np.random.default_rng(3)
+    depth, y = _series(400, 6 * D_ROOT, rng)
+    depth = depth - 0.1 * D_ROOT
+    rule = SteadyRule(min_travel_root=1.0)
+    assert steady_test(depth, y, D_ROOT, D50, rule)["start"] == mser_start(y)
+    late = dataclasses.replace(rule, min_start_root=3.0, min_start_d50=1.0)
+    assert late.min_start(D_ROOT, D50) == pytest.approx(3.0 * D_ROOT)
+    assert late.min_start(0.5e-3, D50) == pytest.approx(1.0 * D50)
+    r = steady_test(depth, y, D_ROOT, D50, late)
+    assert depth[r["start"]] >= 3.0 * D_ROOT * (1 - 1e-9)
+    small = steady_test(depth, y, 0.5e-3, D50, late)  # below ratio_split: 1 D50
+    assert depth[small["start"]] >= 1.0 * D50 * (1 - 1e-9)
+    gone = steady_test(depth, y, D_ROOT, D50, dataclasses.replace(rule, min_start_root=9.0))
+    assert not gone["steady"] and "short window" in gone["reason"]
+
+
+def test_the_window_start_in_the_config():
+    from rootsweep import config as cfgmod
+    from rootsweep.scenes.penetration import stop_rule
+    pen = cfgmod.validate({"penetration": {"stop": {"min_start_root": 2.5}}})["penetration"]
+    assert stop_rule(pen)[0].min_start_root == 2.5
+    assert SteadyRule.from_config({"min_start_d50": 4.0}).min_start_d50 == 4.0
+    with pytest.raises(Exception, match="min_start_root"):
+        cfgmod.validate({"penetration": {"stop": {"min_start_root": -1.0}}})

@@ -80,6 +80,8 @@ properties:
       trend_tol: {type: number, exclusiveMinimum: 0}
       min_records: {type: integer, minimum: 3}
       batches: {type: integer, minimum: 3}
+      min_start_root: {type: number, minimum: 0, description: "earliest start of the steady window in D_root (D_root/D50 >= ratio_split): MSER searches the series from this depth on (default 0: from the first record)"}
+      min_start_d50: {type: number, minimum: 0, description: "the same in D50, for D_root/D50 < ratio_split"}
       ensemble_gate: {type: boolean, description: "an entry over two or more steady packings enters the tables only where their mean curve passes the steady test too (default true)"}
   sensitivity:
     type: object

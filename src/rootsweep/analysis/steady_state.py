@@ -115,6 +115,12 @@ class SteadyRule:
     trend_tol: float = 0.05        # a trend below this fraction of the mean is not a trend
     min_records: int = 20
     batches: int = 10              # batch means of the trend test
+    # the window's earliest start, in D_root (D_root/D50 >= ratio_split) or D50 (below): MSER
+    # searches the series from there on; 0: from the first record. A slow start-up rise that
+    # the whole-series MSER keeps in the window fails the trend test, where a window started
+    # past it passes (6.8 at 40 D_root: README, "A window start past the transient")
+    min_start_root: float = 0.0
+    min_start_d50: float = 0.0
     # an entry over two or more steady packings enters the tables only where their mean
     # curve passes the test too (ensemble_steady_test); False: reported beside, not a gate
     ensemble_gate: bool = True
@@ -128,6 +134,12 @@ class SteadyRule:
         if bad:
             raise ValueError(f"steady: unknown key(s) {bad}; allowed {sorted(names)}")
         return cls(**cfg)
+
+    def min_start(self, d_root, d50):
+        """Earliest depth [m] a window may start at."""
+        if d_root >= self.ratio_split * d50:
+            return self.min_start_root * d_root
+        return self.min_start_d50 * d50
 
     def min_travel(self, d_root, d50):
         """Shortest window [m] for an intruder of diameter d_root in grains of d50."""
@@ -184,7 +196,8 @@ def steady_test(depth, y, d_root, d50, rule=None):
     """The steady-state verdict of one penetration series.
 
     depth: tip travel of each record [m]; y: the pressure (or force) of each record.
-    Returns a dict: start (index of the first steady record, MSER-5), start_depth, mean,
+    Returns a dict: start (index of the first steady record, MSER-5 over the records from
+    rule.min_start on), start_depth, mean,
     sem (blocking), n (records in the window), window (travel across it, m),
     window_D_root, window_D50, trend (relative change of the fitted line across the window),
     trend_ci (its 95 % half-width: the test's resolution), slope, slope_se, t, p_value,
@@ -195,7 +208,11 @@ def steady_test(depth, y, d_root, d50, rule=None):
     y = np.asarray(y, dtype=float)
     if len(y) == 0 or len(x) != len(y) or not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):
         raise ValueError("steady_test needs finite depth and value series of one length")
-    k = mser_start(y)
+    k0 = 0
+    if rule.min_start(d_root, d50) > 0.0:  # the first record at or past the earliest start
+        past = np.flatnonzero(x >= rule.min_start(d_root, d50) * (1.0 - 1e-12))
+        k0 = int(past[0]) if len(past) else len(y) - 1
+    k = k0 + mser_start(y[k0:])
     xw, yw = x[k:], y[k:]
     window = float(xw[-1] - xw[0]) if len(xw) else 0.0
     out = dict(start=int(k), start_depth=float(x[k]), mean=float(yw.mean()),

@@ -141,6 +141,8 @@ properties:
           trend_tol: {type: number, exclusiveMinimum: 0, default: 0.05}
           min_records: {type: integer, minimum: 3, default: 20}
           batches: {type: integer, minimum: 3, default: 10}
+          min_start_root: {type: number, minimum: 0, default: 0.0, description: "earliest start of the steady window in D_root (D_root/D50 >= ratio_split): MSER searches the series from this depth on; 0: from the first record"}
+          min_start_d50: {type: number, minimum: 0, default: 0.0, description: "the same in D50, for D_root/D50 < ratio_split"}
           confirm_root: {type: number, minimum: 0, default: 0.0, description: "travel in D_root (D_root/D50 >= ratio_split) by which a first pass must be confirmed: the run stops at the first check that passes at least this far beyond the first passing one (analysis/steady_state.py stop_check); 0: stop at the first pass"}
           confirm_d50: {type: number, minimum: 0, default: 0.0, description: "the same in D50, for D_root/D50 < ratio_split"}
       record_every: {type: integer, minimum: 1, default: 200}
