@@ -208,9 +208,9 @@ def steady_test(depth, y, d_root, d50, rule=None):
     y = np.asarray(y, dtype=float)
     if len(y) == 0 or len(x) != len(y) or not (np.all(np.isfinite(y)) and np.all(np.isfinite(x))):
         raise ValueError("steady_test needs finite depth and value series of one length")
-    k0 = 0
-    if rule.min_start(d_root, d50) > 0.0:  # the first record at or past the earliest start
-        past = np.flatnonzero(x >= rule.min_start(d_root, d50) * (1.0 - 1e-12))
+    k0, start = 0, rule.min_start(d_root, d50)
+    if start > 0.0:  # the first record at or past the earliest start (none: the last record)
+        past = np.flatnonzero(x >= start * (1.0 - 1e-12))
         k0 = int(past[0]) if len(past) else len(y) - 1
     k = k0 + mser_start(y[k0:])
     xw, yw = x[k:], y[k:]
