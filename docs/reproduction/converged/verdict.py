@@ -1,7 +1,9 @@
 """Each run file's steady verdict under config/converged.yaml's rule, with its 0.5 D_root
 bins of pressure from 1 D_root on (to read beside its curve, curve.py):
 
-    python docs/reproduction/converged/verdict.py run1.h5 [run2.h5 ...]
+    python docs/reproduction/converged/verdict.py [--set key=value ...] run1.h5 [run2.h5 ...]
+
+--set overrides one key of the profile's `steady` section (e.g. `--set min_start_root=2.5`).
 """
 import sys
 from pathlib import Path
@@ -14,8 +16,17 @@ from rootsweep.analysis.runs import run_result
 from rootsweep.analysis.steady_state import SteadyRule
 
 CONFIG = Path(__file__).resolve().parents[3] / "config" / "converged.yaml"
-rule = SteadyRule(**yaml.safe_load(CONFIG.read_text())["steady"])
-for path in sys.argv[1:]:
+steady = yaml.safe_load(CONFIG.read_text())["steady"]
+args, paths = sys.argv[1:], []
+while args:
+    a = args.pop(0)
+    if a == "--set":
+        key, value = args.pop(0).split("=")
+        steady[key] = float(value)
+    else:
+        paths.append(a)
+rule = SteadyRule(**steady)
+for path in paths:
     r = run_result(path, rule)
     d = r["D_root"]
     print(f"{Path(path).name}: steady {r['steady']} {r['steady_reason']}; "
