@@ -442,6 +442,31 @@ def test_a_window_start_past_the_transient_passes_the_tall_40_D_root_run():
     assert not steady_test(x[five], y[five], d, D50, late)["steady"]
 
 
+def test_the_late_start_judges_both_tall_widths_alike():
+    """The 20 D_root run in the same tall slab (widths/tip/p039/tall/, stopped by the
+    confirmed rule at 6.56 D_root) is flat from about 3 D_root: steady under the profile's
+    rule and under the late start alike, its late window starting past 2.5 D_root. Judged
+    by the one late-start rule, the 40 D_root run's mean lies above the 20 D_root one's by
+    far more than their SEMs (5.8 %, about 8 combined SEMs): the width's effect at 0.39 is
+    resolved by these windows, not a rise one of them left in."""
+    steady, _ = _converged()
+    late = dataclasses.replace(steady, min_start_root=2.5)
+    out = {}
+    for name in ("growth_r6.8_c136_v1_analytic_sp0.8_m1.h5",
+                 "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5"):
+        with xr.open_dataset(P039 / "tall" / name, engine="h5netcdf") as ds:
+            x, y, d = ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"])
+        out[name.split("_")[2]] = (steady_test(x, y, d, D50, steady), steady_test(x, y, d, D50, late))
+    whole20, late20 = out["c136"]
+    assert whole20["steady"] and late20["steady"]
+    assert late20["start_depth"] / d >= 2.5 and late20["window_D_root"] >= 2.0
+    late40 = out["c272"][1]
+    assert late40["steady"]
+    gap = late40["mean"] - late20["mean"]
+    assert gap > 3.0 * np.hypot(late40["sem"], late20["sem"])
+    assert 0.03 < gap / late20["mean"] < 0.10
+
+
 def test_the_window_start_by_regime_and_past_the_end():
     """min_start_root applies for D_root/D50 >= ratio_split, min_start_d50 below; the
     default 0 keeps MSER over the whole series (even where the first depths are negative: a
