@@ -456,10 +456,11 @@ def test_the_late_start_judges_both_tall_widths_alike():
                  "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5"):
         with xr.open_dataset(P039 / "tall" / name, engine="h5netcdf") as ds:
             x, y, d = ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"])
-        out[name.split("_")[2]] = (steady_test(x, y, d, D50, steady), steady_test(x, y, d, D50, late))
-    whole20, late20 = out["c136"]
+        out[name.split("_")[2]] = (steady_test(x, y, d, D50, steady),
+                                   steady_test(x, y, d, D50, late), d)
+    whole20, late20, d20 = out["c136"]
     assert whole20["steady"] and late20["steady"]
-    assert late20["start_depth"] / d >= 2.5 and late20["window_D_root"] >= 2.0
+    assert late20["start_depth"] / d20 >= 2.5 and late20["window_D_root"] >= 2.0
     late40 = out["c272"][1]
     assert late40["steady"]
     gap = late40["mean"] - late20["mean"]

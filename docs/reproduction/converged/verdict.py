@@ -21,8 +21,15 @@ args, paths = sys.argv[1:], []
 while args:
     a = args.pop(0)
     if a == "--set":
-        key, value = args.pop(0).split("=")
-        steady[key] = float(value)
+        item = args.pop(0) if args else ""
+        key, _, value = item.partition("=")
+        if key not in SteadyRule.__dataclass_fields__:
+            sys.exit(f"verdict.py: --set {item!r}: key must be one of "
+                     f"{', '.join(SteadyRule.__dataclass_fields__)}")
+        try:
+            steady[key] = float(value)
+        except ValueError:
+            sys.exit(f"verdict.py: --set {item!r}: the value of {key} must be a number")
     else:
         paths.append(a)
 rule = SteadyRule(**steady)
