@@ -10,29 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-import yaml
 
 from rootsweep.analysis.runs import run_result
-from rootsweep.analysis.steady_state import SteadyRule
 
-CONFIG = Path(__file__).resolve().parents[3] / "config" / "converged.yaml"
-steady = yaml.safe_load(CONFIG.read_text())["steady"]
-args, paths = sys.argv[1:], []
-while args:
-    a = args.pop(0)
-    if a == "--set":
-        item = args.pop(0) if args else ""
-        key, _, value = item.partition("=")
-        if key not in SteadyRule.__dataclass_fields__:
-            sys.exit(f"verdict.py: --set {item!r}: key must be one of "
-                     f"{', '.join(SteadyRule.__dataclass_fields__)}")
-        try:
-            steady[key] = float(value)
-        except ValueError:
-            sys.exit(f"verdict.py: --set {item!r}: the value of {key} must be a number")
-    else:
-        paths.append(a)
-rule = SteadyRule(**steady)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from steady_rule import rule_and_paths  # noqa: E402
+
+rule, paths = rule_and_paths(sys.argv[1:], "verdict.py")
 for path in paths:
     r = run_result(path, rule)
     d = r["D_root"]

@@ -1,0 +1,52 @@
+"""The docs' analysis scripts (docs/reproduction/converged/verdict.py, saving.py) on committed
+run files: the numbers the long7 README quotes, and a bad --set named before any work."""
+import runpy
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+CONVERGED = REPO / "docs" / "reproduction" / "converged"
+LONG7 = CONVERGED / "long7"
+GROWTH = LONG7 / "growth_r6.8_c136_v1_analytic_sp0.8_m1.h5"
+PUSH = LONG7 / "push_r6.8_c136_v1_analytic_sp0.8_m1.h5"
+
+
+def _run(monkeypatch, script, *args):
+    """Run a script of the folder in this process (no second import of the package)."""
+    monkeypatch.setattr(sys, "argv", [script, *map(str, args)])
+    runpy.run_path(str(CONVERGED / script), run_name="__main__")
+
+
+@pytest.mark.skipif(not (GROWTH.exists() and PUSH.exists()), reason="long7 pair not committed")
+def test_saving_of_the_long7_pair_is_the_shaft_friction(monkeypatch, capsys):
+    # long7/README.md: over the growth run's late window (4.58-6.68 D_root) the saving is
+    # 25.7 +/- 0.5 % and the two tip pressures are within 3 % (15.21 / 15.67 MPa): the push
+    # excess is its shaft. A saving script that mixed up the modes, the window or the
+    # variable would print another number.
+    _run(monkeypatch, "saving.py", "--set", "min_start_root=2.5", GROWTH, PUSH)
+    line = capsys.readouterr().out.splitlines()[1]
+    assert "window 4.58-6.68 D_root" in line
+    saving = float(line.split("saving ")[1].split(" +/-")[0])
+    assert saving == pytest.approx(25.7, abs=0.05)
+    tip = line.split("tip pressure growth ")[1]
+    tg = float(tip.split(" +/-")[0])
+    tp = float(tip.split("push ")[1].split(" +/-")[0])
+    assert abs(tp / tg - 1.0) < 0.05
+
+
+@pytest.mark.parametrize("script", ["verdict.py", "saving.py"])
+@pytest.mark.parametrize("item, says", [("bogus=1", "key must be one of"),
+                                        ("alpha=abc", "must be a number")])
+def test_a_bad_set_is_named_before_any_work(monkeypatch, script, item, says):
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, script, "--set", item, "no_such_run.h5")
+    assert says in str(stop.value.code) and item in str(stop.value.code)
+    assert script in str(stop.value.code)
+
+
+def test_saving_wants_pairs(monkeypatch):
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, "saving.py", "one.h5")
+    assert "in pairs" in str(stop.value.code)
