@@ -50,3 +50,13 @@ def test_saving_wants_pairs(monkeypatch):
     with pytest.raises(SystemExit) as stop:
         _run(monkeypatch, "saving.py", "one.h5")
     assert "in pairs" in str(stop.value.code)
+
+
+def test_saving_skips_what_the_analysis_skips(monkeypatch, capsys):
+    # the committed seed 0 pair (to 3.6 D_root) under the late start: its growth window is
+    # shorter than the rule's minimum, so the growth run is not steady and no saving is printed
+    g = CONVERGED / "runs" / "growth_r6.8_c136_v1_analytic_sp0.8_m1.h5"
+    p = CONVERGED / "runs" / "push_r6.8_c136_v1_analytic_sp0.8_m1.h5"
+    _run(monkeypatch, "saving.py", "--set", "min_start_root=2.5", g, p)
+    out = capsys.readouterr().out
+    assert "skipped, growth run not steady" in out and "saving" not in out.replace("skipped", "")

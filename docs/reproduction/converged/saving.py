@@ -25,6 +25,15 @@ for g, p in zip(paths[::2], paths[1::2]):
     d = float(rg["D_root"])
     a = float(rg["steady_start_depth"])
     b = min(float(rg["travel"]), float(rp["travel"]))
+    # the packings equal_depth_reduction skips are skipped here too, with its reasons
+    if not rg["steady"]:
+        print(f"{Path(g).name} / {Path(p).name}: skipped, growth run not steady "
+              f"({rg['steady_reason']})")
+        continue
+    if b - a < rule.min_travel(d, float(rg["D50"])) * (1.0 - 1e-9):
+        print(f"{Path(g).name} / {Path(p).name}: skipped, common window {a / d:.2f}-{b / d:.2f} "
+              "D_root shorter than the steady rule's minimum")
+        continue
     mg, sg, ng = window_mean(g, a, b)
     mp, sp, npush = window_mean(p, a, b)
     red, se = pressure_reduction(mg, sg, mp, sp)
