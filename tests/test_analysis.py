@@ -419,6 +419,22 @@ def test_equal_depth_reduction_over_packings(tmp_path):
     assert math.isnan(e["reduction"])
 
 
+def test_pair_window_cuts_at_the_shorter_run_and_holds_the_minimum():
+    """The pair's window is the growth run's steady window cut at the shorter run; a window
+    of exactly the rule's minimum is kept, one a thousandth shorter is skipped."""
+    rule = SteadyRule()
+    d_root, d50 = 6.8 * D50, D50
+    need = rule.min_travel(d_root, d50)
+    a, b, why = summary.pair_window(True, 1.0 * d_root, 9.0 * d_root, 1.0 * d_root + need,
+                                    d_root, d50, rule)
+    assert (a, why) == (1.0 * d_root, "") and b == pytest.approx(d_root + need)
+    *_, why = summary.pair_window(True, d_root, d_root + 0.999 * need, 9 * d_root, d_root, d50,
+                                  rule)
+    assert "shorter" in why
+    *_, why = summary.pair_window(False, d_root, 9 * d_root, 9 * d_root, d_root, d50, rule)
+    assert why == "growth run not steady"
+
+
 def test_small_ratio_entry_needs_an_ensemble(tmp_path):
     """Below D_root/D50 = 1, one steady packing out of three is not an ensemble: the entry
     is NaN (and its run is marked outside the table); two of three make an entry with a

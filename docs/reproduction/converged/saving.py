@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from rootsweep.analysis.runs import run_result, window_mean
-from rootsweep.analysis.summary import pressure_reduction
+from rootsweep.analysis.summary import pair_window, pressure_reduction
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from steady_rule import rule_and_paths  # noqa: E402
@@ -23,16 +23,13 @@ for g, p in zip(paths[::2], paths[1::2]):
     if rg["mode"] != "growth" or rp["mode"] != "push":
         sys.exit(f"saving.py: {g} must be a growth run and {p} a push run")
     d = float(rg["D_root"])
-    a = float(rg["steady_start_depth"])
-    b = min(float(rg["travel"]), float(rp["travel"]))
-    # the packings equal_depth_reduction skips are skipped here too, with its reasons
-    if not rg["steady"]:
-        print(f"{Path(g).name} / {Path(p).name}: skipped, growth run not steady "
-              f"({rg['steady_reason']})")
-        continue
-    if b - a < rule.min_travel(d, float(rg["D50"])) * (1.0 - 1e-9):
-        print(f"{Path(g).name} / {Path(p).name}: skipped, common window {a / d:.2f}-{b / d:.2f} "
-              "D_root shorter than the steady rule's minimum")
+    # the pairs equal_depth_reduction skips are skipped here too, with its reasons
+    a, b, why = pair_window(bool(rg["steady"]), float(rg["steady_start_depth"]),
+                            float(rg["travel"]), float(rp["travel"]), d, float(rg["D50"]), rule)
+    if why:
+        detail = (f" ({rg['steady_reason']})" if not rg["steady"]
+                  else f" ({a / d:.2f}-{b / d:.2f} D_root)")
+        print(f"{Path(g).name} / {Path(p).name}: skipped, {why}{detail}")
         continue
     mg, sg, ng = window_mean(g, a, b)
     mp, sp, npush = window_mean(p, a, b)

@@ -53,6 +53,19 @@ def _runs_at(sweep, ratio, mode, rtol):
     return out
 
 
+def pair_window(growth_steady, growth_start, growth_travel, push_travel, d_root, d50, rule):
+    """The depth window [a, b] over which a growth / push pair on one packing is compared:
+    the growth run's steady window cut where either run ends. Returns (a, b, reason), with
+    reason "" when the pair is usable, else why it is skipped (growth run not steady, or
+    the common window shorter than the rule's minimum)."""
+    a, b = float(growth_start), min(float(growth_travel), float(push_travel))
+    if not growth_steady:
+        return a, b, "growth run not steady"
+    if b - a < rule.min_travel(d_root, d50) * (1.0 - 1e-9):
+        return a, b, "common window shorter than the steady rule's minimum"
+    return a, b, ""
+
+
 def equal_depth_reduction(sweep, ratio, rule, rtol=1e-6):
     """Growth-vs-push saving at equal depths at one D_root/D50, over packings (seeds).
 
@@ -77,14 +90,13 @@ def equal_depth_reduction(sweep, ratio, rule, rtol=1e-6):
             out["skipped"][seed] = "no " + ("growth" if seed not in growth else "push") + " run"
             continue
         g, p = growth[seed], push[seed]
-        if not bool(sweep["steady"].values[g]):
-            out["skipped"][seed] = "growth run not steady"
-            continue
         d_root, d50 = float(sweep["run_D_root"].values[g]), float(sweep["run_D50"].values[g])
-        a = float(sweep["steady_start_depth_run"].values[g])
-        b = min(float(sweep["run_travel"].values[g]), float(sweep["run_travel"].values[p]))
-        if b - a < rule.min_travel(d_root, d50) * (1.0 - 1e-9):
-            out["skipped"][seed] = "common window shorter than the steady rule's minimum"
+        a, b, why = pair_window(bool(sweep["steady"].values[g]),
+                                float(sweep["steady_start_depth_run"].values[g]),
+                                float(sweep["run_travel"].values[g]),
+                                float(sweep["run_travel"].values[p]), d_root, d50, rule)
+        if why:
+            out["skipped"][seed] = why
             continue
         mg, sg, _ = window_mean(str(sweep["run_file"].values[g]), a, b)
         mp, sp, _ = window_mean(str(sweep["run_file"].values[p]), a, b)
