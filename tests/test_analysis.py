@@ -435,6 +435,29 @@ def test_pair_window_cuts_at_the_shorter_run_and_holds_the_minimum():
     assert why == "growth run not steady"
 
 
+def test_saving_by_depth_follows_a_growing_shaft_term(tmp_path):
+    """Bin by bin over the pair's common travel: push = 4 x growth on every record gives a
+    saving of exactly 0.75 in every bin (the start-up rise too); a push run whose plateau
+    ramps by 60 % gives a saving that rises bin by bin, the last bin's the closed form from
+    the ramp's mean over its records; the bins stop where the shorter run ends."""
+    flat = np.zeros(90)
+    g = write_run(tmp_path / "g.h5", "growth", 0.1, 1.0, noise=flat)
+    p = write_run(tmp_path / "p.h5", "push", 0.1, 4.0, noise=flat)
+    c = summary.saving_by_depth(g, p)
+    assert len(c["saving"]) == 10 and np.allclose(c["saving"], 0.75)
+    assert c["start"][0] == 0.0 and c["end"][-1] == pytest.approx(30 * D50)
+    r = write_run(tmp_path / "r.h5", "push", 0.1, 4.0, noise=flat, ramp=0.6)
+    c = summary.saving_by_depth(g, r)
+    assert np.all(np.diff(c["saving"][3:]) > 0)
+    # last bin: records 108..119 of 120, plateau indices 78..89 of 90 on linspace(-0.5, 0.5)
+    ramp_mean = -0.5 + np.arange(78, 90).mean() / 89
+    assert c["saving"][-1] == pytest.approx(1 - 1 / (4 * (1 + 0.6 * ramp_mean)), rel=1e-9)
+    short = write_run(tmp_path / "s.h5", "push", 0.1, 4.0, travel_windows=2.0)
+    c = summary.saving_by_depth(g, short, bins=4)
+    assert c["end"][-1] == pytest.approx(20 * D50) and np.all(np.isfinite(c["sem"]))
+    assert np.all(c["sem"] > 0)
+
+
 def test_small_ratio_entry_needs_an_ensemble(tmp_path):
     """Below D_root/D50 = 1, one steady packing out of three is not an ensemble: the entry
     is NaN (and its run is marked outside the table); two of three make an entry with a

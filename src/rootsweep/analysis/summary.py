@@ -29,8 +29,8 @@ from . import contact_forces as cf
 from . import paper, pile_theory, regression
 from .bracket import bracket_dataset
 from .width import width_dataset
-from .steady_state import SteadyRule
-from .runs import window_mean
+from .steady_state import SteadyRule, blocking_sem
+from .runs import series, window_mean
 from .sweep import collect, collect_sensitivity, ensemble, read_run_attrs, unique_paths
 
 
@@ -64,6 +64,34 @@ def pair_window(growth_steady, growth_start, growth_travel, push_travel, d_root,
     if b - a < rule.min_travel(d_root, d50) * (1.0 - 1e-9):
         return a, b, "common window shorter than the steady rule's minimum"
     return a, b, ""
+
+
+def saving_by_depth(growth_file, push_file, bins=10):
+    """The growth-vs-push saving 1 - p_g / p_p of one pair on one packing, bin by bin: the
+    two runs' common travel [0, shorter run's end] cut into `bins` equal depth bins, each
+    bin's mean pressures and SEMs (as ``runs.window_mean``, one read a file) giving the saving and its SEM
+    (``pressure_reduction``). Where the push pressure carries a shaft friction that grows
+    with the embedded length (6.8), the saving grows with depth, and this is its curve.
+    Returns a dict of arrays: start, end [m], growth, push [Pa], saving, sem (fractions);
+    empty arrays when the runs share no travel."""
+    (dg, yg), (dp, yp) = series(growth_file), series(push_file)
+    out = {k: np.array([]) for k in ("start", "end", "growth", "push", "saving", "sem")}
+    top = min(dg.max(initial=0.0), dp.max(initial=0.0))
+    if not top > 0.0:
+        return out
+    edges = np.linspace(0.0, top, int(bins) + 1)
+
+    def mean(d, y, a, b):  # as runs.window_mean: the records with depth in [a, b]
+        sel = (d >= a) & (d <= b)
+        return (float(y[sel].mean()), blocking_sem(y[sel])) if sel.any() else (math.nan,) * 2
+
+    rows = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        (mg, sg), (mp, sp) = mean(dg, yg, a, b), mean(dp, yp, a, b)
+        red, se = pressure_reduction(mg, sg, mp, sp)
+        rows.append((a, b, mg, mp, float(red), float(se)))
+    return dict(zip(("start", "end", "growth", "push", "saving", "sem"),
+                    (np.array(c, dtype=float) for c in zip(*rows))))
 
 
 def equal_depth_reduction(sweep, ratio, rule, rtol=1e-6):

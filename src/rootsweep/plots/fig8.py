@@ -3,12 +3,16 @@ D_root/D50 = 0.1 (a) and 6.8 (b); each run's steady window and mean (from the an
 per-run table in the sweep file) are marked, and a run that failed the steady-state test
 says so in the legend (its mean is drawn dotted: not a steady value). The shaded band is
 the depth window of the equal-depth growth-vs-push saving (``summary.equal_depth_reduction``),
-quoted in the panel."""
+quoted in the panel. Below each panel, the saving bin by bin over each packing's pair
+(``summary.saving_by_depth``): at 6.8 it grows with depth, with the pushed shaft's friction,
+so a saving is a number only with its depths; the paper's value is drawn for reference."""
 
 import numpy as np
 import xarray as xr
 
 from .. import store
+from ..analysis import paper
+from ..analysis.summary import saving_by_depth
 from ._common import COLOURS, new_figure, note, read, save
 
 
@@ -75,14 +79,39 @@ def _saving(ax, sweep, ratio, runs):
             fontsize=7, va="top")
 
 
+def _saving_curves(ax, ratio, runs):
+    """The saving against depth of each packing's growth / push pair (paired by the
+    packing's seed), with its SEM per bin, and the paper's value as a dotted line."""
+    ax.set_xlabel("depth [mm]")
+    ax.set_ylabel("saving 1 - $p_g/p_p$ [%]")
+    pushes = {int(ds.attrs.get("seed", 0)): path for path, ds in runs.get("push", [])}
+    pairs = [(int(ds.attrs.get("seed", 0)), path, pushes[int(ds.attrs.get("seed", 0))])
+             for path, ds in runs.get("growth", []) if int(ds.attrs.get("seed", 0)) in pushes]
+    if not pairs:
+        note(ax, "no growth / push pair on one packing")
+        return
+    for seed, g, p in sorted(pairs):
+        c = saving_by_depth(g, p)
+        if len(c["saving"]) == 0:
+            continue
+        mid = 0.5 * (c["start"] + c["end"]) * 1e3
+        ax.errorbar(mid, 100 * c["saving"], yerr=100 * c["sem"], marker="o", ms=3, lw=0.8,
+                    capsize=2, label=f"packing {seed}")
+    ref = paper.REDUCTION_PERCENT.get(ratio)
+    if ref is not None:
+        ax.axhline(ref, color="0.4", ls=":", lw=1, label=f"paper {ref:g} %")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3)
+
+
 def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
     """Pressure traces of growth and push runs at each ratio (every seed of an ensemble);
     missing runs are left out."""
     verdicts, sweep = _verdicts(sweep_path)
     if verdicts:  # the sweep's own runs (not the sensitivity runs at the same ratio)
         run_paths = [p for p in run_paths if str(p) in verdicts]
-    fig, axes = new_figure(len(ratios), height=4.6)
-    for ax, ratio, tag in zip(axes, ratios, "abcdefgh"):
+    fig, axes = new_figure(len(ratios), nrows=2, height=4.0)
+    below = axes[len(ratios):]
+    for k_ax, (ax, ratio, tag) in enumerate(zip(axes, ratios, "abcdefgh")):
         ax.set_title(f"({tag}) $D_{{root}}/D_{{50}}$ = {ratio:g}", loc="left")
         ax.set_xlabel("depth [mm]")
         ax.set_ylabel("penetration pressure [MPa]")
@@ -117,4 +146,7 @@ def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
                 ax.text(0.02, 0.02, f"no {missing[0]} run", transform=ax.transAxes,
                         fontsize=8, color="0.4")
             ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16))
+        below[k_ax].set_title(f"({tag}') saving against depth, $D_{{root}}/D_{{50}}$ = "
+                              f"{ratio:g}", loc="left")
+        _saving_curves(below[k_ax], ratio, runs)
     return save(fig, out)
