@@ -524,8 +524,10 @@ def test_shaft_force_gradient_of_a_push_run(tmp_path):
     r = summary.read_run_attrs(q)
     assert r["shaft_force_gradient"] == pytest.approx(k, rel=1e-9)
     assert r["shaft_force_gradient_se"] < 1e-6 * k
+    # the shear stress along the shaft: k over the perimeter pi D_root
+    assert r["unit_skin_friction"] == pytest.approx(k / (math.pi * 0.1 * D50), rel=1e-9)
     g = summary.read_run_attrs(write_run(tmp_path / "g.h5", "growth", 0.1, 2.0))
-    assert math.isnan(g["shaft_force_gradient"])
+    assert math.isnan(g["shaft_force_gradient"]) and math.isnan(g["unit_skin_friction"])
 
 
 def test_push_run_with_a_flat_tip_and_a_linear_shaft(tmp_path):

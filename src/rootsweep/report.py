@@ -178,6 +178,9 @@ def _reduction_basis(a, ratio):
     g = a.get(f"shaft_force_gradient_{ratio:g}", math.nan)
     if _finite(g):
         out += f"; push shaft force grows {_fmt(g * 1e-3, 2)} N/mm"
+        f = a.get(f"unit_skin_friction_{ratio:g}", math.nan)
+        if _finite(f):
+            out += f", unit skin friction {_fmt(f * 1e-3, 3)} kPa"
     return out + ")"
 
 

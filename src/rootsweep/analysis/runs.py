@@ -16,6 +16,8 @@ the speed-against-error tables use:
     shaft_force_gradient / _se: the slope of the shaft force against depth [N/m] (least
     squares through batch means, ``trend_test``): the shaft term of a pushed intruder grows
     with its embedded length, so its pressure has no plateau where that term dominates;
+    unit_skin_friction [Pa] = shaft_force_gradient / (pi D_root), the shear stress the
+    soil carries along the shaft (pile design's f_s), NaN for growth;
     hence for push runs also tip_steady (1 / 0: the same test on the tip pressure alone),
     tip_trend, tip_trend_ci and tip_mean_pressure (its window mean); NaN for growth.
 
@@ -84,7 +86,9 @@ def run_result(path, rule=None):
     fraction = sector_fraction(attrs.get("sector", "full"))
     whole = 1.0 / fraction
     attrs.update(sector_fraction=fraction, shaft_force_gradient=g["slope"] * whole,
-                 shaft_force_gradient_se=g["slope_se"] * whole)
+                 shaft_force_gradient_se=g["slope_se"] * whole,
+                 # pile design's unit skin friction: the gradient over the shaft's perimeter
+                 unit_skin_friction=g["slope"] * whole / (math.pi * d_root))
     # a push run's total climbs with its shaft: is its tip steady on its own?
     t = steady_test(depth, tip_p, d_root, d50, rule) if attrs["mode"] == "push" \
         and tip_p is not None else None

@@ -358,6 +358,10 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
         attrs[attr_key("shaft_force_gradient", r)] = gm
         attrs[attr_key("shaft_force_gradient", r) + "_sem"] = gse
         attrs[attr_key("shaft_force_gradient", r) + "_runs"] = len(grad)
+        # pile design's unit skin friction of the ensemble (the gradient over pi D_root)
+        d_root = [float(ds["run_D_root"].values[k]) for k in push.values()]
+        attrs[attr_key("unit_skin_friction", r)] = gm / (math.pi * d_root[0]) if d_root \
+            else math.nan
     steady_flags = ds["steady"].values
     attrs.update(runs_total=int(len(steady_flags)), runs_steady=int(steady_flags.sum()),
                  unsteady_runs=json.dumps({str(f): str(why) for f, why, ok in zip(

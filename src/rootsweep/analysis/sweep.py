@@ -66,6 +66,8 @@ QUANTITIES = {
                              "growth)", None, "shaft_force_gradient"),
     "shaft_force_gradient_se": ("N m-1", "standard error of the shaft force gradient", None,
                                 "shaft_force_gradient_se"),
+    "unit_skin_friction": ("Pa", "push: shaft force gradient / (pi D_root), the unit skin "
+                           "friction (NaN for growth)", None, "unit_skin_friction"),
     "max_overlap": ("1", "largest grain overlap / R over the run", None, "max_overlap"),
     "stop_confirmed": ("1", "1 where the run's stop rule stopped it at a pass confirmed "
                        "further on (penetration.stop.confirm_root / confirm_d50), 0 where it "
