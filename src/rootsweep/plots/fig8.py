@@ -109,7 +109,7 @@ def fig8_growth_vs_push(run_paths, out, ratios=(0.1, 6.8), sweep_path=None):
     verdicts, sweep = _verdicts(sweep_path)
     if verdicts:  # the sweep's own runs (not the sensitivity runs at the same ratio)
         run_paths = [p for p in run_paths if str(p) in verdicts]
-    fig, axes = new_figure(len(ratios), nrows=2, height=4.0)
+    fig, axes = new_figure(len(ratios), nrows=2, width=5.4, height=4.0)
     below = axes[len(ratios):]
     for k_ax, (ax, ratio, tag) in enumerate(zip(axes, ratios, "abcdefgh")):
         ax.set_title(f"({tag}) $D_{{root}}/D_{{50}}$ = {ratio:g}", loc="left")
