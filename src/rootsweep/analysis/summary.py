@@ -69,8 +69,8 @@ def pair_window(growth_steady, growth_start, growth_travel, push_travel, d_root,
 def saving_by_depth(growth_file, push_file, bins=10):
     """The growth-vs-push saving 1 - p_g / p_p of one pair on one packing, bin by bin: the
     two runs' common travel [0, shorter run's end] cut into `bins` equal depth bins, each
-    bin's mean pressures and SEMs (as ``runs.window_mean``, one read a file) giving the saving and its SEM
-    (``pressure_reduction``). Where the push pressure carries a shaft friction that grows
+    bin's mean pressures and SEMs (as ``runs.window_mean``, each file read once) giving the
+    saving and its SEM (``pressure_reduction``). Where the push pressure carries a shaft friction that grows
     with the embedded length (6.8), the saving grows with depth, and this is its curve.
     Returns a dict of arrays: start, end [m], growth, push [Pa], saving, sem (fractions);
     empty arrays when the runs share no travel."""
