@@ -88,7 +88,8 @@ def saving_by_depth(growth_file, push_file, bins=10):
     rows = []
     for a, b in zip(edges[:-1], edges[1:]):
         (mg, sg), (mp, sp) = mean(dg, yg, a, b), mean(dp, yp, a, b)
-        red, se = pressure_reduction(mg, sg, mp, sp)
+        with np.errstate(divide="ignore", invalid="ignore"):  # a bin at zero pressure: NaN SEM
+            red, se = pressure_reduction(mg, sg, mp, sp)
         rows.append((a, b, mg, mp, float(red), float(se)))
     return dict(zip(("start", "end", "growth", "push", "saving", "sem"),
                     (np.array(c, dtype=float) for c in zip(*rows))))
