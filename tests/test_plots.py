@@ -267,3 +267,16 @@ def test_fig6_and_the_report_name_an_entry_run_in_a_quarter_chamber(tmp_path):
     md = Path(write_report(tmp_path / "sweep.h5", tmp_path, tmp_path / "report.md")).read_text()
     assert "growth pressure at the largest ratio (15, quarter chamber)" in md
     assert "| 15 | growth (quarter) |" in md and "| 6.8 | growth |" in md
+
+
+def test_fig8_refuses_two_runs_of_one_mode_on_one_packing(tmp_path):
+    """The saving against depth pairs growth and push by packing seed: a second push run on
+    the same packing (another chamber's, say) would make the pair depend on file order."""
+    runs = [write_run(tmp_path / "g.h5", "growth", 6.8, 9.0),
+            write_run(tmp_path / "p1.h5", "push", 6.8, 10.0),
+            write_run(tmp_path / "p2.h5", "push", 6.8, 11.0, D_chamber=0.2)]
+    with pytest.raises(ValueError, match="two push runs at D_root/D50 = 6.8 on packing seed 0"):
+        plots.fig8_growth_vs_push(runs, tmp_path / "f8.png")
+    # one per packing seed: drawn
+    runs[2] = write_run(tmp_path / "p2.h5", "push", 6.8, 11.0, run_seed=1)
+    assert _is_png_and_pdf(*plots.fig8_growth_vs_push(runs, tmp_path / "f8b.png"))

@@ -79,14 +79,30 @@ def _saving(ax, sweep, ratio, runs):
             fontsize=7, va="top")
 
 
+def _one_run_per_seed(mode_runs, ratio, mode):
+    """{packing seed: run file} of one mode at one ratio; two runs on one packing (e.g. run
+    files of two chambers passed without the sweep file that picks the sweep's own) would
+    make the pairing depend on the files' order, so they are refused."""
+    found = {}
+    for path, ds in mode_runs:
+        seed = int(ds.attrs.get("seed", 0))
+        if seed in found:
+            raise ValueError(f"fig8: two {mode} runs at D_root/D50 = {ratio:g} on packing seed "
+                             f"{seed} ({found[seed]}, {path}); pass one run per mode and "
+                             "packing, or the sweep file (sweep_path) that names the sweep's runs")
+        found[seed] = path
+    return found
+
+
 def _saving_curves(ax, ratio, runs):
     """The saving against depth of each packing's growth / push pair (paired by the
     packing's seed), with its SEM per bin, and the paper's value as a dotted line."""
     ax.set_xlabel("depth [mm]")
     ax.set_ylabel("saving 1 - $p_g/p_p$ [%]")
-    pushes = {int(ds.attrs.get("seed", 0)): path for path, ds in runs.get("push", [])}
-    pairs = [(int(ds.attrs.get("seed", 0)), path, pushes[int(ds.attrs.get("seed", 0))])
-             for path, ds in runs.get("growth", []) if int(ds.attrs.get("seed", 0)) in pushes]
+    by_seed = {mode: _one_run_per_seed(runs.get(mode, []), ratio, mode)
+               for mode in ("growth", "push")}
+    pairs = [(seed, g, by_seed["push"][seed]) for seed, g in by_seed["growth"].items()
+             if seed in by_seed["push"]]
     if not pairs:
         note(ax, "no growth / push pair on one packing")
         return
