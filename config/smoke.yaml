@@ -84,5 +84,10 @@ speed_vs_error:
     refinement: [1.0]
     active_zone: [1.0]
     representation: [sphere_chain]
+    # 1.3, not the default profile's 2.0: a lever at a chamber scale != 1 against the plain
+    # run of that chamber (the analysis' baseline pairing) on the 1.3x packings the
+    # chamber_scale lever compacts anyway; the 2x chambers (5,600 grains) were the smoke's
+    # four costliest jobs (110, 87, 53, 46 s of its 1,190 job-seconds)
+    "refinement+active_zone": [1.3]
   refinement: {per_root: 1.0, per_d50: 2.5, factor: 1.5, max_scale: 2.0, layers: 3, core_stress_min: 0.5}
   active_zone: {per_root: 1.0, per_d50: 2.0, freeze_fraction: 0.01, wake_fraction: 0.03, every: 50}

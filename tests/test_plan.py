@@ -165,11 +165,12 @@ def test_speed_vs_error_settings_of_the_smoke_profile():
         assert r["why"]
         assert not any(e["lever"] == r["lever"] and e["value"] == r["value"]
                        and e["ratio"] == r["ratio"] for e in entries)
-    for e in entries:
-        if "baseline" in e:
-            assert e["baseline"] in paths
-            kv_l, kv_b = e["path"].split("_v")[0], e["baseline"].split("_v")[0]
-            assert kv_l.rsplit("_", 1)[0] == kv_b  # same chamber, lever token added
+    paired = [e for e in entries if "baseline" in e]
+    assert paired, "the smoke profile runs no lever at a chamber scale != 1"
+    for e in paired:
+        assert e["baseline"] in paths
+        kv_l, kv_b = e["path"].split("_v")[0], e["baseline"].split("_v")[0]
+        assert kv_l.rsplit("_", 1)[0] == kv_b  # same chamber, lever token added
     with pytest.raises(ValueError, match="unknown lever"):
         SweepPlan(_profile(speed_vs_error__levers={"shake": [1]})).sve_settings()
 
