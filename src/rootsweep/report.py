@@ -485,8 +485,9 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
              "## Sweep", ""]
     srows = sweep_rows(ds)
     parts.append(_table(("D_root/D50", "mode", "runs (steady / all)", "mean force [N]",
-                         "mean pressure [MPa]", "particles", "wall time [s]",
-                         "particle-steps/s", "inertial number"), srows)
+                         "mean pressure [MPa]", "particles (mean of its runs)",
+                         "wall time [s] (sum of its runs)", "particle-steps/s",
+                         "inertial number"), srows)
                  if srows else "No steady runs.")
     rrows = run_rows(ds)
     if rrows:
