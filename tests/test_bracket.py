@@ -164,3 +164,42 @@ def test_stored_folder_must_exist(tmp_path, key):
         cfg["analysis"][key] = [str(other), str(folder)]
         assert [p.rsplit("/", 1)[-1] for p in SweepPlan(cfg).stored_widths()] == \
             ["c.h5", "a.h5", "b.h5"]
+
+
+def test_a_kept_twin_pairs_where_the_profile_moved_on(tmp_path):
+    """The profile's run is regenerated (another grain count: not the bracket's scene); the
+    side-wall run of the earlier rule, kept under bracket/twins/, is the pair instead; the
+    profile's own run wins where both are the scene; without the kept twin it is an error."""
+    new = _run(tmp_path / "runs" / "g.h5", 90.0, "lateral_servo", particles=6000)
+    old = _run(tmp_path / "b" / "twins" / "g.h5", 100.0, "lateral_servo")
+    rigid = _run(tmp_path / "b" / "g.h5", 105.0, "fixed")
+    ds = summary.analyse([new], reduction_ratios=(), force_ratios=(), bracket=[rigid],
+                         bracket_twins=[old])
+    assert ds.sizes["bracket"] == 1
+    assert float(ds["bracket_paired_rel_diff"].values[0]) == pytest.approx(5.0 / 102.5,
+                                                                           rel=1e-3)
+    with pytest.raises(ValueError, match=rigid.name):
+        summary.analyse([new], reduction_ratios=(), force_ratios=(), bracket=[rigid])
+    same = _run(tmp_path / "runs2" / "g.h5", 95.0, "lateral_servo")
+    (a, _), = bracket.twins([rigid], [same, old])
+    assert a["path"] == str(same)
+
+
+def test_stored_bracket_twins_lists_the_subfolder(tmp_path):
+    """<analysis.stored_bracket>/twins/*.h5 sorted; [] without the subfolder or the key."""
+    import yaml
+    from snakemake.utils import update_config
+    from rootsweep.plan import SweepPlan
+    root = Path(__file__).resolve().parents[1]
+    cfg = yaml.safe_load(open(root / "config" / "config.yaml"))
+    update_config(cfg, yaml.safe_load(open(root / "config" / "smoke.yaml")))
+    assert SweepPlan(cfg).stored_bracket_twins() == []
+    folder = tmp_path / "stored"
+    folder.mkdir()
+    cfg["analysis"]["stored_bracket"] = str(folder)
+    assert SweepPlan(cfg).stored_bracket_twins() == []
+    (folder / "twins").mkdir()
+    for name in ("b.h5", "a.h5", "notes.md"):
+        (folder / "twins" / name).write_text("")
+    assert [p.rsplit("/", 1)[-1] for p in SweepPlan(cfg).stored_bracket_twins()] == \
+        ["a.h5", "b.h5"]

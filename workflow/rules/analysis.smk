@@ -126,6 +126,8 @@ rule stored_report:
         packing=config["analysis"].get("stored_packing", []),
         # the other boundary type on the same packings (analysis/bracket.py), committed
         bracket=stored_bracket(),
+        # what they pair with where the profile's runs are another scene (bracket/twins/)
+        bracket_twins=stored_bracket_twins(),
         # one scene at several chamber widths (analysis/width.py), committed
         widths=stored_widths(),
     output:

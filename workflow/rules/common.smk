@@ -37,6 +37,7 @@ periodic_triaxial_path = PLAN.periodic_triaxial_path
 triaxial_size_runs = PLAN.triaxial_size_runs
 sve_settings = PLAN.sve_settings
 stored_bracket = PLAN.stored_bracket
+stored_bracket_twins = PLAN.stored_bracket_twins
 stored_widths = PLAN.stored_widths
 
 

@@ -6,7 +6,8 @@ Expects: input.runs (the stored run files), input.bench (their benchmark TSVs),
 input.chamber_study (stored chamber-study analyses), input.triaxial (a stored periodic
 triaxial test whose peak angle the pile line uses; optional), input.packing (a stored plain
 packing for Fig. 7 and <F_tip>/<F_particles>; optional), input.bracket (stored runs of the
-other boundary type on the same packings; optional), input.widths (stored runs of one scene at
+other boundary type on the same packings; optional), input.bracket_twins (the runs they pair
+with where the profile's are another scene; optional), input.widths (stored runs of one scene at
 several chamber widths; optional), output.sweep, output.figures (a
 folder), output.report, params (reduction_ratios, force_ratios, steady, fig8_ratios), log[0].
 """
@@ -31,6 +32,7 @@ with logged(sm) as log:
                  triaxial_path=(as_list(named(sm.input, "triaxial")) or [None])[0],
                  chamber_study=as_list(named(sm.input, "chamber_study")),
                  bracket=as_list(named(sm.input, "bracket")),
+                 bracket_twins=as_list(named(sm.input, "bracket_twins")),
                  widths=as_list(named(sm.input, "widths")))
     folder = Path(sm.output.figures)
     folder.mkdir(parents=True, exist_ok=True)

@@ -251,7 +251,8 @@ def replace_chamber_study(sweep_path, chamber_paths, out):
 def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
-            steady=None, triaxial_walls_path=None, chamber_study=(), bracket=(), widths=()):
+            steady=None, triaxial_walls_path=None, chamber_study=(), bracket=(), widths=(),
+            bracket_twins=()):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
@@ -267,6 +268,9 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     (Fig. 5a draws the first, later ones under chamber<k>_; attrs <prefix>converged_width_<mode>).
     bracket: run files of the other boundary type on the same packings as run files in
     run_paths (analysis/bracket.py), compared pair by pair as bracket_* on dim bracket.
+    bracket_twins: further runs a bracket file may pair with where no run of run_paths is its
+    scene (the side-wall runs of an earlier stop rule kept beside their rigid twins); the
+    profile's own runs come first.
     widths: run files of one scene at two or more chamber widths (analysis/width.py), the
     successive-size verdict as width_run_*, width_size_*, width_check_*.
     Returns the Dataset (its names: docs/architecture.md, "The result store").
@@ -411,7 +415,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     for k, path in enumerate(chamber_study):
         ds = attach_chamber_study(ds, attrs, path, k)
     if bracket:
-        bds = bracket_dataset(list(bracket), list(run_paths), rule)
+        bds = bracket_dataset(list(bracket), list(run_paths) + list(bracket_twins), rule)
         attrs.update(bds.attrs)
         ds = xr.merge([ds, bds], combine_attrs="override")
     if widths:
@@ -429,6 +433,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
                               sensitivity_velocity=[str(x) for x in sensitivity_velocity],
                               chamber_study=[str(x) for x in chamber_study],
                               bracket=[str(x) for x in bracket],
+                              bracket_twins=[str(x) for x in bracket_twins],
                               widths=[str(x) for x in widths]))
     run_files = ds.attrs.get("run_files", "{}")
     rates = {}  # every run file -> [particle-steps/s, wall seconds, particles] (report)

@@ -240,6 +240,16 @@ class SweepPlan:
                              "run files with the other boundary type; leave the key out for none)")
         return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
 
+    def stored_bracket_twins(self):
+        """The runs the bracket files pair with where the profile's own runs are no longer
+        the same scene (``<analysis.stored_bracket>/twins/``: e.g. the side-wall runs of an
+        earlier stop rule, kept beside their rigid twins); [] without that subfolder."""
+        folder = (self.config.get("analysis") or {}).get("stored_bracket")
+        sub = os.path.join(folder, "twins") if folder else None
+        if not (sub and os.path.isdir(sub)):
+            return []
+        return sorted(os.path.join(sub, f) for f in os.listdir(sub) if f.endswith(".h5"))
+
     def stored_widths(self):
         """Committed runs of one scene at several chamber widths (analysis.stored_widths: a
         folder of run files, or a list of folders, one series each: analysis/width.py);
