@@ -1,4 +1,4 @@
-"""The docs' analysis scripts (docs/reproduction/converged/verdict.py, saving.py) on committed
+"""The docs' analysis scripts (docs/reproduction/converged/verdict.py, saving.py, quarter.py) on committed
 run files: the numbers the long7 README quotes, and a bad --set named before any work."""
 import runpy
 import sys
@@ -36,7 +36,7 @@ def test_saving_of_the_long7_pair_is_the_shaft_friction(monkeypatch, capsys):
     assert abs(tp / tg - 1.0) < 0.05
 
 
-@pytest.mark.parametrize("script", ["verdict.py", "saving.py"])
+@pytest.mark.parametrize("script", ["verdict.py", "saving.py", "quarter.py"])
 @pytest.mark.parametrize("item, says", [("bogus=1", "key must be one of"),
                                         ("alpha=abc", "must be a number")])
 def test_a_bad_set_is_named_before_any_work(monkeypatch, script, item, says):
@@ -60,3 +60,39 @@ def test_saving_skips_what_the_analysis_skips(monkeypatch, capsys):
     _run(monkeypatch, "saving.py", "--set", "min_start_root=2.5", g, p)
     out = capsys.readouterr().out
     assert "skipped, growth run not steady" in out and "saving" not in out.replace("skipped", "")
+
+
+QUARTER_68 = [LONG7 / f"growth_r6.8_c136_{s}_v1_analytic_sp0.8_m1.h5"
+              for s in ("q", "qsd1", "qsd2")]
+FULL_68 = [GROWTH] + [LONG7 / f"growth_r6.8_c136_{s}_v1_analytic_sp0.8_m1.h5" for s in ("sd1", "sd2")]
+
+
+@pytest.mark.skipif(not all(p.exists() for p in QUARTER_68 + FULL_68),
+                    reason="long7 quarter tests not committed")
+def test_quarter_error_at_6_8_under_the_long7_rule(monkeypatch, capsys):
+    # long7/README.md, "The quarter tests": three seeds, quarter 15.56 against full 15.40 MPa,
+    # +1.1 +/- 2.6 %; a script that paired the wrong runs, or averaged the sems instead of the
+    # seeds, would print another error or another uncertainty
+    pairs = [p for qf in zip(QUARTER_68, FULL_68) for p in qf]
+    _run(monkeypatch, "quarter.py", "--set", "min_start_root=2.5", *pairs)
+    last = capsys.readouterr().out.splitlines()[-1]
+    assert last.startswith("3 seeds:")
+    err = float(last.split("quarter error ")[1].split(" +/-")[0])
+    se = float(last.split("quarter error ")[1].split("+/- ")[1].split(" %")[0])
+    assert err == pytest.approx(1.1, abs=0.05) and se == pytest.approx(2.6, abs=0.05)
+
+
+def test_quarter_wants_quarter_full_pairs_at_one_ratio(monkeypatch):
+    g45 = CONVERGED / "runs" / "growth_r4.5_c136_v1_analytic_sp0.8_m1.h5"
+    q45 = CONVERGED / "runs" / "growth_r4.5_c136_q_v1_analytic_sp0.8_m1.h5"
+    q68 = CONVERGED / "runs" / "growth_r6.8_c136_q_v1_analytic_sp0.8_m1.h5"
+    g68 = CONVERGED / "runs" / "growth_r6.8_c136_v1_analytic_sp0.8_m1.h5"
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, "quarter.py", g45, g45)
+    assert "must be a quarter-chamber run" in str(stop.value.code)
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, "quarter.py", q45, g45, q68, g68)
+    assert "one D_root/D50" in str(stop.value.code)
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, "quarter.py", q45)
+    assert "in pairs" in str(stop.value.code)

@@ -1,0 +1,51 @@
+"""The quarter chamber's error against the full chamber: pairs of growth runs on packings of one
+seed, each judged by the profile's steady rule (its window mean and standard error), then the
+seeds together (the mean of the quarter means against the mean of the full ones, the seed
+spread as their error, and Welch's t-test of the two sets):
+
+    python docs/reproduction/converged/quarter.py [--set key=value ...] quarter1.h5 full1.h5 [quarter2.h5 full2.h5 ...]
+
+--set overrides one key of the profile's `steady` section (e.g. `--set min_start_root=2.5`).
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from rootsweep.analysis.runs import run_result
+from rootsweep.analysis.summary import pressure_reduction
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from steady_rule import rule_and_paths  # noqa: E402
+
+rule, paths = rule_and_paths(sys.argv[1:], "quarter.py")
+if not paths or len(paths) % 2:
+    sys.exit("quarter.py: give run files in pairs: quarter.h5 full.h5 [quarter.h5 full.h5 ...]")
+quarters, fulls, ratios = [], [], set()
+for q, f in zip(paths[::2], paths[1::2]):
+    rq, rf = run_result(q, rule), run_result(f, rule)
+    ratios |= {float(rq["ratio"]), float(rf["ratio"])}
+    if len(ratios) > 1:
+        sys.exit(f"quarter.py: every pair must be at one D_root/D50 (given: {sorted(ratios)})")
+    if not float(rq["sector_fraction"]) < 1.0 or float(rf["sector_fraction"]) != 1.0:
+        sys.exit(f"quarter.py: {q} must be a quarter-chamber run and {f} a full-chamber one")
+    if not (rq["steady"] and rf["steady"]):
+        print(f"{Path(q).name} / {Path(f).name}: skipped, not steady "
+              f"(quarter: {rq['steady_reason'] or 'steady'}, full: {rf['steady_reason'] or 'steady'})")
+        continue
+    mq, sq = rq["steady_mean_pressure"] / 1e6, rq["steady_sem_pressure"] / 1e6
+    mf, sf = rf["steady_mean_pressure"] / 1e6, rf["steady_sem_pressure"] / 1e6
+    red, se = pressure_reduction(mq, sq, mf, sf)  # 1 - quarter / full
+    quarters.append(mq)
+    fulls.append(mf)
+    print(f"{Path(q).name} / {Path(f).name}: quarter {mq:.2f} +/- {sq:.2f} MPa, "
+          f"full {mf:.2f} +/- {sf:.2f} MPa, quarter error {-100 * red:+.1f} +/- {100 * se:.1f} %")
+if len(quarters) >= 2:
+    q, f = np.array(quarters), np.array(fulls)
+    sq, sf = q.std(ddof=1) / np.sqrt(q.size), f.std(ddof=1) / np.sqrt(f.size)
+    red, se = pressure_reduction(q.mean(), sq, f.mean(), sf)
+    p = stats.ttest_ind(q, f, equal_var=False).pvalue
+    print(f"{q.size} seeds: quarter {q.mean():.2f} +/- {sq:.2f} MPa, full {f.mean():.2f} +/- "
+          f"{sf:.2f} MPa (seed spread), quarter error {-100 * red:+.1f} +/- {100 * se:.1f} % "
+          f"(Welch p {p:.2f})")
