@@ -79,7 +79,9 @@ chamber:
   # packing +9.1 %, the two +7.6 +/- 1.6 %; docs/reproduction/check10/): the quarter's
   # error is -26, -19, -1.1, +6.0 % at 2.6, 4.5, 6.8, 10, so the number at 15 carries a
   # quarter's error of +6 % or more (README, "The converged profile", "Ratio 10 in the full
-  # chamber")
+  # chamber"). Under the long7 rule (7 D_root of travel, windows from 2.5 D_root;
+  # docs/reproduction/converged/long7/): -2.7 +/- 2.8 % at 4.5 (the -19 % was its early stop),
+  # +1.1 +/- 2.6 % at 6.8 over three packings each; 10 not yet rerun under it
   quarter: {from_ratio: 15.0, test_ratios: [2.6, 4.5, 6.8, 10.0]}
 penetration:
   # constant-stress side walls at the sample pressure, base and top rigid (BC1-like): at
