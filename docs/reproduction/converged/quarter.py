@@ -17,13 +17,11 @@ from rootsweep.analysis.runs import run_result
 from rootsweep.analysis.summary import pressure_reduction
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from steady_rule import rule_and_paths  # noqa: E402
+from steady_rule import rule_and_pairs  # noqa: E402
 
-rule, paths = rule_and_paths(sys.argv[1:], "quarter.py")
-if not paths or len(paths) % 2:
-    sys.exit("quarter.py: give run files in pairs: quarter.h5 full.h5 [quarter.h5 full.h5 ...]")
+rule, pairs = rule_and_pairs(sys.argv[1:], "quarter.py", "quarter", "full")
 quarters, fulls, ratios = [], [], set()
-for q, f in zip(paths[::2], paths[1::2]):
+for q, f in pairs:
     rq, rf = run_result(q, rule), run_result(f, rule)
     ratios |= {float(rq["ratio"]), float(rf["ratio"])}
     if len(ratios) > 1:

@@ -13,12 +13,10 @@ from rootsweep.analysis.runs import run_result, window_mean
 from rootsweep.analysis.summary import pair_window, pressure_reduction
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from steady_rule import rule_and_paths  # noqa: E402
+from steady_rule import rule_and_pairs  # noqa: E402
 
-rule, paths = rule_and_paths(sys.argv[1:], "saving.py")
-if not paths or len(paths) % 2:
-    sys.exit("saving.py: give run files in pairs: growth.h5 push.h5 [growth.h5 push.h5 ...]")
-for g, p in zip(paths[::2], paths[1::2]):
+rule, pairs = rule_and_pairs(sys.argv[1:], "saving.py", "growth", "push")
+for g, p in pairs:
     rg, rp = run_result(g, rule), run_result(p, rule)
     if rg["mode"] != "growth" or rp["mode"] != "push":
         sys.exit(f"saving.py: {g} must be a growth run and {p} a push run")

@@ -1,5 +1,5 @@
 """The profile's steady rule (config/converged.yaml `steady`) with `--set key=value`
-overrides, for the scripts of this folder (verdict.py, saving.py)."""
+overrides, for the scripts of this folder (verdict.py, saving.py, quarter.py)."""
 import sys
 from pathlib import Path
 
@@ -29,3 +29,12 @@ def rule_and_paths(argv, script):
         else:
             paths.append(a)
     return SteadyRule(**steady), paths
+
+
+def rule_and_pairs(argv, script, first, second):
+    """(SteadyRule, [(first.h5, second.h5), ...]) from argv; an odd count stops with a line."""
+    rule, paths = rule_and_paths(argv, script)
+    if not paths or len(paths) % 2:
+        sys.exit(f"{script}: give run files in pairs: {first}.h5 {second}.h5 "
+                 f"[{first}.h5 {second}.h5 ...]")
+    return rule, list(zip(paths[::2], paths[1::2]))
