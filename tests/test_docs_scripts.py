@@ -96,3 +96,27 @@ def test_quarter_wants_quarter_full_pairs_at_one_ratio(monkeypatch):
     with pytest.raises(SystemExit) as stop:
         _run(monkeypatch, "quarter.py", q45)
     assert "in pairs" in str(stop.value.code)
+
+
+QUARTER_10 = LONG7 / "growth_r10_c200_q_v1_analytic_sp0.8_m1.h5"
+FULL_10 = CONVERGED / "runs" / "growth_r10_c200_v1_analytic_sp0.8_m1.h5"
+
+
+@pytest.mark.skipif(not QUARTER_10.exists(), reason="long7 quarter at 10 not committed")
+def test_quarter_at_10_at_equal_depths(monkeypatch, capsys):
+    # long7/README.md, "At 10": the full run is a short window under the long7 rule, so the
+    # pair is read over 1.83-3.83 D_root: +19.0 %; the steady-window reading skips the pair
+    _run(monkeypatch, "quarter.py", "--set", "min_start_root=2.5", "--depths", "1.83", "3.83",
+         QUARTER_10, FULL_10)
+    line = capsys.readouterr().out.splitlines()[-1]
+    assert "over 1.83-3.83 D_root" in line and "full: short window" in line
+    assert float(line.split("quarter error ")[1].split(" +/-")[0]) == pytest.approx(19.0, abs=0.05)
+    _run(monkeypatch, "quarter.py", "--set", "min_start_root=2.5", QUARTER_10, FULL_10)
+    assert "skipped, not steady" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args", [["--depths", "3", "1"], ["--depths", "x", "1"], ["--depths"]])
+def test_quarter_bad_depths_named(monkeypatch, args):
+    with pytest.raises(SystemExit) as stop:
+        _run(monkeypatch, "quarter.py", *args, "a.h5", "b.h5")
+    assert "--depths" in str(stop.value.code)
