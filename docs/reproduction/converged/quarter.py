@@ -3,7 +3,7 @@ seed, each judged by the profile's steady rule (its window mean and standard err
 seeds together (the mean of the quarter means against the mean of the full ones, the seed
 spread as their error, and Welch's t-test of the two sets):
 
-    python docs/reproduction/converged/quarter.py [--set key=value ...] quarter1.h5 full1.h5 [quarter2.h5 full2.h5 ...]
+    python docs/reproduction/converged/quarter.py [--set key=value ...] [--depths A B] quarter1.h5 full1.h5 [quarter2.h5 full2.h5 ...]
 
 --set overrides one key of the profile's `steady` section (e.g. `--set min_start_root=2.5`).
 --depths A B compares each pair at equal depths instead, A to B D_root (cut where either run
