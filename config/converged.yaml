@@ -104,22 +104,29 @@ penetration:
   # the steady window are in D50, since the tip's fluctuations are set by the grains: at 1 a
   # 1 D_root window is one grain (measured: a run "steady" over 1 D50 with a +41 % trend,
   # one grain passing the tip)
-  # 5 D_root of travel from D_root/D50 = 3 on (was 3): the stop rule below needs a steady
-  # window of 2 D_root, which at 6.8 first passes at 3.9 D_root (long6's series replayed)
-  max_travel: {per_root: 5.0, per_d50: 30.0, bottom_margin_root: 3.0, bottom_margin_d50: 3.0,
+  # 7 D_root of travel from D_root/D50 = 3 on (was 5, at first 3) and 4 D_root of soil left
+  # below (was 3): the long7 rule, the profile's from session 42. The start-up rise lasts
+  # about 2.5 D_root at 6.8 in 20 D_root (4.5 D_root at 40 D_root), so the window starts at
+  # 2.5 D_root at the earliest (min_start_root below) and needs 2 D_root after it plus the
+  # confirmation's 1 D_root
+  # (docs/reproduction/converged/long7/, README, "A window start past the transient")
+  max_travel: {per_root: 7.0, per_d50: 30.0, bottom_margin_root: 4.0, bottom_margin_d50: 3.0,
                ratio_split: 3.0}
   # confirm_root 1 / confirm_d50 10 (new; the committed runs under stored_runs were made without
   # it, and the report marks those that stopped at a first pass): a run stops only at a
   # passing check 1 D_root (10 D50) beyond its first. Measured: seed 0 at 40 D_root and 0.39
   # first passed at 3.34 D_root and then climbed 20 % to 5 D_root (widths/tip/p039/); replayed,
   # the confirmed rule never stops it, and stops the 6 D_root plateau (plateau/long6) at
-  # 5.68 D_root within 1 % of its full mean (tests/test_steady_state.py). Within the 5 D_root
-  # limit above, a run at 6.8 stops only if it first passes by about 4 D_root and again by 5;
+  # 5.68 D_root within 1 % of its full mean (tests/test_steady_state.py). Within the former 5
+  # D_root limit, a run at 6.8 stops only if it first passes by about 4 D_root and again by 5;
   # most go to the limit (0.8-1.7 D_root more than the committed runs' first-pass stops at
   # 3.3-4.2 D_root), and long6 cut at 5 D_root fails the analysis' test on its transient's tail (+7.3 %,
   # MSER's start at 1.71 D_root) with a mean within 1 % of its 6 D_root one
+  # min_start_root 2.5 (the long7 rule): the stop rule's MSER searches from 2.5 D_root on,
+  # like the analysis' (steady.min_start_root): a first pass at 4.5 D_root at the earliest,
+  # the stop 1 D_root on
   stop: {check_every: 10, min_travel_root: 2.0, min_travel_d50: 15.0, ratio_split: 3.0,
-         confirm_root: 1.0, confirm_d50: 10.0}
+         confirm_root: 1.0, confirm_d50: 10.0, min_start_root: 2.5}
 sweep:
   # 0.5, 1.5 and 4.5 beside the issue's list: four points below 1 (three leave the slope one
   # degree of freedom: +/- 3.6 measured) and four above (1 itself belongs to neither regime)
@@ -133,15 +140,22 @@ sweep:
   # trend only to 204-302 %, the ensemble test's resolution shrinks as 1/sqrt(n) (138 % with
   # three; README, "Steady state you can trust")
   point_seeds: [{ratio: 0.1, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]}]
-  stored_runs: docs/reproduction/converged/runs
+  # the pieces under the long7 rule first (docs/reproduction/converged/long7/runs/: 4.5, 6.8
+  # growth and push on three packings, the quarter tests at 4.5, 6.8 and 10), then the
+  # profile's other pieces (runs/: below 3 unchanged by the rule, since there the travel and
+  # the window are in D50; above 3 the 5 D_root runs, which the rule judges short windows)
+  stored_runs: [docs/reproduction/converged/long7/runs, docs/reproduction/converged/runs]
 # min_travel_root 2 (was 1): at 6.8 the start-up transient lasts ~2.5 D_root and ends in a
 # slow rise (6-7 % over its last 1.5 D_root) that a 1 D_root window passes at p > 0.05; a
 # 2 D_root window of a 3 D_root run reaches back into the steep part and fails the trend test,
 # while the 6 D_root run's window passes (tests/test_steady_state.py, committed series)
+# min_start_root 2.5 (the long7 rule; was 0): from D_root/D50 = 3 on the window starts past the
+# start-up rise; the 5 D_root runs still stored (10, 15) are then short windows, not steady
 steady:
   ratio_split: 3.0
   min_travel_root: 2.0
   min_travel_d50: 15.0
+  min_start_root: 2.5
   alpha: 0.05
   trend_tol: 0.05
 # the chamber and velocity sensitivity is the chamber study (docs/reproduction/chamber/):

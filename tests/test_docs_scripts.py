@@ -8,7 +8,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 CONVERGED = REPO / "docs" / "reproduction" / "converged"
-LONG7 = CONVERGED / "long7"
+LONG7 = CONVERGED / "long7" / "runs"
 GROWTH = LONG7 / "growth_r6.8_c136_v1_analytic_sp0.8_m1.h5"
 PUSH = LONG7 / "push_r6.8_c136_v1_analytic_sp0.8_m1.h5"
 

@@ -244,6 +244,36 @@ def test_stored_runs_are_inputs_not_jobs(tmp_path):
         p.point_runs(0.7)
 
 
+def test_stored_runs_folders_are_searched_in_order(tmp_path):
+    """sweep.stored_runs as a list (config/converged.yaml: the long7 pieces before the 5
+    D_root ones): a run stored in both is read from the first folder, with that folder's
+    benchmarks (<folder>/../benchmarks); one stored only in the second is read from there;
+    new pieces go to the first folder."""
+    first, second = tmp_path / "long7" / "runs", tmp_path / "converged" / "runs"
+    for f in (first, second):
+        f.mkdir(parents=True)
+        (f.parent / "benchmarks").mkdir()
+    p = SweepPlan(_profile())
+    both = os.path.basename(p.seed_run_path("growth", 6.8, 0))
+    only2 = os.path.basename(p.seed_run_path("growth", 0.1, 0))
+    for f, name in ((first, both), (second, both), (second, only2)):
+        (f / name).write_bytes(b"")
+        (f.parent / "benchmarks" / name.replace(".h5", ".tsv")).write_text("s\n1\n")
+    p = SweepPlan(_profile(sweep__stored_runs=[str(first), str(second)]))
+    runs = p.sweep_runs()
+    assert str(first / both) in runs and str(second / both) not in runs
+    assert str(second / only2) in runs
+    assert p.is_stored(str(first / both)) and p.is_stored(str(second / only2))
+    assert not p.is_stored(f"results/runs/{both}")
+    names = p.all_benchmarks()
+    assert str(first.parent / "benchmarks" / both.replace(".h5", ".tsv")) in names
+    assert str(second.parent / "benchmarks" / both.replace(".h5", ".tsv")) not in names
+    assert str(second.parent / "benchmarks" / only2.replace(".h5", ".tsv")) in names
+    groups = p.point_pieces(6.8)
+    assert groups[0][0][1] == str(first.parent / "points" / "r6.8.md")
+    assert all(g[0][1].startswith(str(first)) for g in groups[1:])
+
+
 @pytest.mark.parametrize("profile", sorted(glob.glob("config/*.yaml")))
 def test_every_profile_validates_against_the_workflow_schema(profile):
     """Each profile, merged onto config/config.yaml as `--configfile` does, passes the

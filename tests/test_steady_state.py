@@ -261,9 +261,17 @@ def _converged_stop():
     return SteadyRule.from_config(cfg["steady"]), stop, every, pen
 
 
+def _five_root():
+    """(steady rule, stop rule) of the profile of sessions 32-41, config/converged.yaml's
+    before the long7 rule: MSER from the first record (min_start_root 0), runs of 5 D_root."""
+    steady, stop = _converged()
+    return (dataclasses.replace(steady, min_start_root=0.0),
+            dataclasses.replace(stop, min_start_root=0.0))
+
+
 def _old_rule(rule):
-    """The rule as it was before the plateau runs: a 1 D_root window."""
-    return dataclasses.replace(rule, min_travel_root=1.0)
+    """The rule as it was before the plateau runs: a 1 D_root window from the first record."""
+    return dataclasses.replace(rule, min_travel_root=1.0, min_start_root=0.0)
 
 
 def _run(folder, seed=""):
@@ -279,8 +287,9 @@ def test_converged_rule_refuses_a_saturating_rise_over_3_root_not_over_6():
     window passed about half of 100 realizations with a mean 3-6 % low; the converged rule
     refuses every one. Over 6 D_root it accepts at least 85 of 100 (its level, 5 %, plus the
     realizations whose window starts inside the last 1.5 % of the rise), every accepted mean
-    within 4 % of P (6 blocking SEMs at most)."""
-    rule, _ = _converged()
+    within 4 % of P (6 blocking SEMs at most). (The rule of sessions 32-41, MSER from the
+    first record; the long7 rule's own test follows.)"""
+    rule, _ = _five_root()
     d_root, d50, plateau = 6.8e-3, 1e-3, 15.7
     rng = np.random.default_rng(16)
     x = np.linspace(0.0, 6.0, 1000)
@@ -304,8 +313,9 @@ def test_committed_transient_tails_fail_and_the_plateau_passes():
     core_servo/) passed the former 1 D_root window inside the transient's tail; both fail now.
     The 6 D_root run (long6/) passes with a mean within 2 % of its last 2 D_root's, and the
     stop rule replayed on its records (every 10, as penetration.stop checks) stops after the
-    transient (3.5-5 D_root) with a mean within 3 % of that plateau."""
-    rule, stop = _converged()
+    transient (3.5-5 D_root) with a mean within 3 % of that plateau. (The rule of sessions
+    32-41; under the long7 rule, below, the 3 D_root series are short windows.)"""
+    rule, stop = _five_root()
     for folder in ("profile3", "core_servo"):
         x, y, d_root, d50 = _run(folder)
         assert steady_test(x, y, d_root, d50, _old_rule(rule))["steady"], folder
@@ -334,8 +344,8 @@ def test_converged_rule_refuses_a_ten_percent_ramp_over_6_root():
     plateau's noise (4 % of P, lag-1 correlation 0.97 at 1,000 records): the converged rule
     refuses at least 90 of 100 realizations (96 measured; MSER searching up to the last
     start that leaves a 2 D_root window refuses 75: a ramp is then judged over the shortest
-    window only)."""
-    rule, _ = _converged()
+    window only). (The rule of sessions 32-41; the long7 rule's power follows.)"""
+    rule, _ = _five_root()
     d_root, d50, plateau = 6.8e-3, 1e-3, 15.7
     rng = np.random.default_rng(16)
     x = np.linspace(0.0, 6.0, 1000)
@@ -347,14 +357,43 @@ def test_converged_rule_refuses_a_ten_percent_ramp_over_6_root():
     assert refused >= 90
 
 
+def test_the_long7_rule_on_the_rise_and_the_ramp_over_7_root():
+    """config/converged.yaml's rule (the long7 rule: MSER from 2.5 D_root on) over its 7 D_root
+    of travel, on the two synthetic series above (the same noise): it accepts at least 90 of
+    100 saturating rises (95 measured), every accepted mean within 4 % of P, and never one
+    over 3 D_root (a short window); it refuses at least 70 of 100 ramps of 10 % per 2 D_root
+    (77 measured, against 96 over 6 D_root for the whole-series rule): MSER searching past
+    2.5 D_root may start the window late on a ramp, leaving 2-2.5 D_root of it, the price of
+    a window that no longer holds the transient's tail."""
+    rule, _ = _converged()
+    assert rule.min_start_root == 2.5
+    d_root, d50, plateau = 6.8e-3, 1e-3, 15.7
+    x = np.linspace(0.0, 7.0, 1167)
+    rng = np.random.default_rng(16)
+    accepted = short = 0
+    for _ in range(100):
+        y = plateau * (1.0 - np.exp(-x / 0.6)) + plateau * ar1(len(x), 0.97, 0.04, rng)
+        short += steady_test(x[x <= 3.0] * d_root, y[x <= 3.0], d_root, d50, rule)["steady"]
+        r = steady_test(x * d_root, y, d_root, d50, rule)
+        if r["steady"]:
+            accepted += 1
+            assert abs(r["mean"] / plateau - 1.0) < 0.04
+    rng = np.random.default_rng(16)
+    refused = sum(not steady_test(x * d_root, plateau * (1.0 + 0.05 * x)
+                                  + plateau * ar1(len(x), 0.97, 0.04, rng),
+                                  d_root, d50, rule)["steady"] for _ in range(100))
+    assert accepted >= 90 and short == 0 and refused >= 70
+
+
 @pytest.mark.parametrize("packing", ["", "_sd1"])
 def test_committed_push_total_climbs_with_its_shaft_and_is_refused(packing):
     """The committed 6.8 pushes (5 D_root of travel): the shaft's share of the pressure
     grows with every D_root of embedded length (shaft friction over a longer shaft), so the
     total is a ramp and the converged rule refuses it ('trend'), while the tip alone passes.
     MSER searching every start that leaves 2 D_root would accept both totals (+4.7 and
-    +4.9 % over their last 2.0-2.1 D_root, under the 5 % tolerance)."""
-    rule, _ = _converged()
+    +4.9 % over their last 2.0-2.1 D_root, under the 5 % tolerance). (The rule these runs
+    were made under, sessions 32-41: the long7 rule calls a 5 D_root series a short window.)"""
+    rule, _ = _five_root()
     path = CONVERGED_RUNS / f"push_r6.8_c136{packing}_v1_analytic_sp0.8_m1.h5"
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         d_root, d50 = float(ds.attrs["D_root"]), float(ds.attrs["D50"])
@@ -387,7 +426,8 @@ def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
     that first passes by about 4 D_root and passes again by 5, and a 5 D_root series can fail
     on its transient's tail; the 6 D_root series passes (+4.3 +/- 5.8 %)."""
     from rootsweep.scenes.penetration import stop_confirm
-    steady, stop, every, pen = _converged_stop()
+    _, _, every, pen = _converged_stop()
+    steady, stop = _five_root()  # the rule of sessions 32-41, which these replays chose
     plateau = _run("long6")
     with xr.open_dataset(P039 / "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5",
                          engine="h5netcdf") as ds:
@@ -403,7 +443,7 @@ def test_a_stop_confirmed_a_D_root_on_tells_the_plateau_from_the_climb():
     assert x[n - 1] / d == pytest.approx(5.68, abs=0.01) and x[first - 1] / d < 3.92
     full = steady_test(x, y, d, d50, stop)["mean"]
     assert steady_test(x[:n], y[:n], d, d50, stop)["mean"] == pytest.approx(full, rel=0.01)
-    limit = pen["max_travel"]["per_root"] * d  # the profile's travel at 6.8: 5 D_root
+    limit = 5.0 * d  # the travel at 6.8 of the profile of sessions 32-41 (now 7 D_root)
     k = int(np.searchsorted(x, limit * (1 + 1e-9), side="right"))
     assert replay_stop(x[:k], y[:k], d, d50, stop, every, confirm) == (None, first)
     five = steady_test(x[:k], y[:k], d, d50, steady)
@@ -424,16 +464,17 @@ def test_a_window_start_past_the_transient_passes_the_tall_40_D_root_run():
     from there, starts past the rise (4.17 D_root) and the window passes, its mean higher
     than the refused one's by the rise it no longer holds (16.4 against 15.9 MPa, about 3 %
     of 16 MPa, some 5 blocking SEMs). At 5 D_root the same start cannot pass: the window
-    left after MSER is under the rule's 2 D_root or still holds the rise."""
-    steady, _ = _converged()
+    left after MSER is under the rule's 2 D_root or still holds the rise. (The whole-series
+    rule is the profile's of sessions 32-41; the late start is config/converged.yaml's since.)"""
+    late, _ = _converged()
+    steady, _ = _five_root()
     with xr.open_dataset(P039 / "tall" / "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5",
                          engine="h5netcdf") as ds:
         x, y, d = ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"])
-    assert steady.min_start_root == 0.0  # the profile's rule starts MSER at the first record
+    assert late.min_start_root == 2.5  # the long7 rule, the profile's
     whole = steady_test(x, y, d, D50, steady)
     assert not whole["steady"] and whole["reason"] == "trend"
     assert 2.0 < whole["start_depth"] / d < 2.5
-    late = dataclasses.replace(steady, min_start_root=2.5)
     past = steady_test(x, y, d, D50, late)
     assert past["steady"] and past["start_depth"] / d > 4.0
     assert past["window_D_root"] >= 2.0 and abs(past["trend"]) < steady.trend_tol
@@ -449,8 +490,8 @@ def test_the_late_start_judges_both_tall_widths_alike():
     by the one late-start rule, the 40 D_root run's mean lies above the 20 D_root one's by
     far more than their SEMs (5.8 %, about 8 combined SEMs): the width's effect at 0.39 is
     resolved by these windows, not a rise one of them left in."""
-    steady, _ = _converged()
-    late = dataclasses.replace(steady, min_start_root=2.5)
+    late, _ = _converged()
+    steady, _ = _five_root()
     out = {}
     for name in ("growth_r6.8_c136_v1_analytic_sp0.8_m1.h5",
                  "growth_r6.8_c272_v1_analytic_sp0.8_m1.h5"):

@@ -66,7 +66,11 @@ properties:
           required: [ratio, seeds]
       inertial_target: {type: number, exclusiveMinimum: 0, maximum: 0.1, description: "mass-scale each sweep run by the largest power of 2 (<= max_density_scale) keeping I = (v / D_root) D50 sqrt(s rho / p) at or below this; absent: penetration.density_scale"}
       max_density_scale: {type: number, minimum: 1, maximum: 1024}
-      stored_runs: {type: string, description: "a folder of committed run files (series only): a sweep run whose file name is there is read from there instead of being run (the converged profile's pieces)"}
+      stored_runs:
+        description: "a folder of committed run files (series only), or a list of folders searched in order: a sweep run whose file name is there is read from the first folder holding it instead of being run (the converged profile's pieces); its benchmarks and logs lie in <folder>/../benchmarks and ../logs; store_point copies new pieces into the first folder"
+        oneOf:
+          - {type: string}
+          - {type: array, items: {type: string}, minItems: 1}
     required: [ratios, push_ratios]
   steady:
     type: object

@@ -111,8 +111,11 @@ class SweepPlan:
         self.step = STEP_TOKEN[pen.get("time_step") or config["sample"].get("time_step",
                                                                              "gershgorin")]
         sw = config["sweep"]
-        # committed run files (sweep.stored_runs): a run found there is an input, not a job
-        self.stored_runs = sw.get("stored_runs")
+        # committed run files (sweep.stored_runs: a folder, or folders searched in order): a
+        # run found there is an input, not a job; new pieces are stored in the first folder
+        folders = sw.get("stored_runs") or []
+        self.stored_folders = [folders] if isinstance(folders, str) else list(folders)
+        self.stored_runs = self.stored_folders[0] if self.stored_folders else None
         # seeds are read where needed (seeds_at); only their ratios are checked here, and
         # that point_seeds gives a (ratio, mode) one list
         seen = []
@@ -221,10 +224,11 @@ class SweepPlan:
                 for k in self.seeds_at(r, "growth")]
 
     def stored(self, path):
-        """The committed copy of a run (sweep.stored_runs/<its file name>) when there is
-        one, else the path itself: a stored run is read, never rerun."""
-        if self.stored_runs:
-            copy_ = os.path.join(self.stored_runs, os.path.basename(path))
+        """The committed copy of a run (<a sweep.stored_runs folder>/<its file name>, the
+        first folder that holds one) when there is one, else the path itself: a stored run is
+        read, never rerun."""
+        for folder in self.stored_folders:
+            copy_ = os.path.join(folder, os.path.basename(path))
             if os.path.exists(copy_):
                 return copy_
         return path
@@ -267,8 +271,8 @@ class SweepPlan:
         return out
 
     def is_stored(self, path):
-        return bool(self.stored_runs) and \
-            os.path.dirname(os.path.normpath(path)) == os.path.normpath(self.stored_runs)
+        folder = os.path.dirname(os.path.normpath(path))
+        return any(folder == os.path.normpath(f) for f in self.stored_folders)
 
     def sweep_table(self):
         """The sweep's runs as dicts (stage, mode, ratio, seed, path): growth at every sweep
@@ -437,8 +441,8 @@ class SweepPlan:
         return unique, refused
 
     def point_pieces(self, ratio):
-        """One point's files for sweep.stored_runs, as groups of (produced file, committed
-        copy) pairs: first the point's table (results/points/r<ratio>.md), then per run its
+        """One point's files for the first sweep.stored_runs folder, as groups of (produced
+        file, committed copy) pairs: first the point's table (results/points/r<ratio>.md), then per run its
         run file, job benchmark and log and its packing's compaction benchmark and log, each
         under the stored folder's parent (points/, runs/, benchmarks/, logs/)."""
         if not self.stored_runs:
@@ -466,20 +470,20 @@ class SweepPlan:
             self.sensitivity_velocity_runs()
         if self.sve_in_main:
             runs += [e["path"] for e in self.sve_settings()[0]]
-        # a stored run's benchmarks lie beside its folder (<stored_runs>/../benchmarks), when
-        # they were committed with it
+        # a stored run's benchmarks lie beside its folder (<its stored_runs folder>/../
+        # benchmarks), when they were committed with it
         names = set()
         for r in runs:
             stem = os.path.splitext(os.path.basename(r))[0]
             pack = packing_stem(stem)
             folder = "results/benchmarks"
             if self.is_stored(r):
-                folder = os.path.join(os.path.dirname(os.path.normpath(self.stored_runs)),
+                folder = os.path.join(os.path.dirname(os.path.dirname(os.path.normpath(r))),
                                       "benchmarks")
             for n in (f"{folder}/{stem}.tsv", f"{folder}/compact_intruder_{pack}.tsv"):
                 if not self.is_stored(r) or os.path.exists(n):
                     names.add(n)
-        names = sorted(names)
+        names = sorted(names, key=lambda n: (os.path.basename(n), n))  # by stage
         cd = fmt(self.config["triaxial"]["chamber_per_d50"])
         names += [f"results/benchmarks/compact_plain_c{cd}.tsv",
                   f"results/benchmarks/triaxial_c{cd}.tsv", "results/benchmarks/numba_warm.tsv"]
