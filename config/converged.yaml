@@ -143,7 +143,9 @@ sweep:
   # the pieces under the long7 rule first (docs/reproduction/converged/long7/runs/: 4.5, 6.8
   # growth and push on three packings, the quarter tests at 4.5, 6.8 and 10), then the
   # profile's other pieces (runs/: below 3 unchanged by the rule, since there the travel and
-  # the window are in D50; above 3 the 5 D_root runs, which the rule judges short windows)
+  # the window are in D50; above 3 the 5 D_root runs, which the rule judges short windows:
+  # 10 and 15 are read from there, not rerun, until their long7 reruns are stored in long7/runs,
+  # made with long7/start.sh, which runs them in a worktree with stored_runs off)
   stored_runs: [docs/reproduction/converged/long7/runs, docs/reproduction/converged/runs]
 # min_travel_root 2 (was 1): at 6.8 the start-up transient lasts ~2.5 D_root and ends in a
 # slow rise (6-7 % over its last 1.5 D_root) that a 1 D_root window passes at p > 0.05; a
