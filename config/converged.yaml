@@ -190,8 +190,19 @@ analysis:
   # (compaction.porosity_at: tip; soil 0.387 / 0.388 within 1 D_root at both widths): 40
   # D_root +5.2 % above 20 D_root (15.38 against 14.62 MPa, one packing each); seed 0 at 40
   # D_root climbs on to 18.1 MPa at 5 D_root (not steady; session 31): no verdict
+  # tip/p039/tall: 20 and 40 D_root in the tall slab, 7 D_root of travel (session 34), the
+  # long7 rule's width pair: 40 D_root +5.8 % above 20 D_root (tests/test_steady_state.py)
   stored_widths: [docs/reproduction/widths/rounds, docs/reproduction/widths/low_friction,
-                  docs/reproduction/widths/tip/p039]
+                  docs/reproduction/widths/tip/p039, docs/reproduction/widths/tip/p039/tall]
+  # the rigid twins and the width series above but the tall one were made and stopped under
+  # the rule of sessions 30-41 (MSER from the first record, 3.3-5 D_root of travel), so under
+  # the long7 rule they are short windows: each folder judged by the rule it was made under,
+  # the report saying so (its windows may hold the start-up rise's tail, 2-3 % low at 6.8)
+  stored_steady:
+    docs/reproduction/converged/bracket: {min_start_root: 0.0}
+    docs/reproduction/widths/rounds: {min_start_root: 0.0}
+    docs/reproduction/widths/low_friction: {min_start_root: 0.0}
+    docs/reproduction/widths/tip/p039: {min_start_root: 0.0}
   chamber_study: ["docs/reproduction/chamber/analysis_ratio~6.8.h5",
                   "docs/reproduction/chamber/analysis_ratio~0.1.h5"]
 speed_vs_error:

@@ -201,3 +201,27 @@ def test_a_width_whose_packings_mean_curve_rises_takes_no_part_in_a_verdict(tmp_
     old = ds.drop_vars([v for v in ds if "refused" in v or "ensemble" in v])
     md_old = width.width_markdown(old)
     assert "| - |" in md_old and "refused" not in md_old
+
+
+def test_a_folder_is_judged_by_the_rule_it_was_made_under(tmp_path):
+    """analysis.stored_steady: the same series (3 D_root of travel) judged by a rule whose
+    window starts at 2.5 D_root is a set of short windows, no verdict; with its folder's
+    own rule (min_start_root 0, the rule such runs were stopped under) it is steady and
+    converged, the run table records each run's earliest window start and the report names
+    the series judged by their own rule."""
+    runs = _series(tmp_path, 100.0, [101.0, 99.0], "old")
+    late = {"min_start_root": 2.5}
+    ds = width.width_dataset(runs, summary.SteadyRule.from_config(late))
+    assert not any(ds["width_run_steady"].values)
+    assert not bool(ds["width_check_converged"].values[0])
+    out = tmp_path / "sweep.h5"
+    ds = summary.analyse([runs[0]], out_path=out, reduction_ratios=(), force_ratios=(),
+                         widths=runs, steady=late,
+                         stored_steady={str(tmp_path / "sold"): {"min_start_root": 0.0}})
+    assert all(ds["width_run_steady"].values)
+    assert list(ds["width_run_rule_min_start_root"].values) == [0.0, 0.0, 0.0]
+    assert bool(ds["width_check_converged"].values[0])
+    md = write_report(out, tmp_path / "figures", tmp_path / "report.md").read_text()
+    assert "The series sold is judged by the rule it was made under, the window's " \
+           "earliest start at 0 D_root" in md
+    assert "where the sweep's runs are judged from 2.5 D_root" in md

@@ -457,6 +457,20 @@ def speed_vs_error_rows(path):
     return header, rows
 
 
+def _series_by_start(ds):
+    """{earliest window start [D_root]: the width series judged with it} (files without the
+    record: {})."""
+    if "width_run_rule_min_start_root" not in ds:
+        return {}
+    out = {}
+    for name, start in zip(ds["width_run_series"].values,
+                           ds["width_run_rule_min_start_root"].values):
+        names = out.setdefault(float(start), [])
+        if str(name) not in names:
+            names.append(str(name))
+    return out
+
+
 def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                  speed_vs_error_path=None):
     """Write the Markdown report; returns its path.
@@ -534,6 +548,18 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                           "ensemble trend (± 95 %)", "verdict",
                           "the single runs' resolutions (± 95 %)"), erows)]
     btable = bracket_markdown(ds)
+    sweep_start = float(json.loads(ds.attrs.get("config", "{}")).get("steady", {})
+                        .get("min_start_root", 0.0))
+
+    def own_rule(start, who="These runs are", made="they were"):
+        """A sentence where stored runs are judged by another window start than the sweep's
+        (analysis.stored_steady: the rule those runs were made under)."""
+        if not np.isfinite(start) or start == sweep_start:
+            return ""
+        return (f" {who} judged by the rule {made} made under, the window's "
+                f"earliest start at {start:g} D_root (`analysis.stored_steady`), where the "
+                f"sweep's runs are judged from {sweep_start:g} D_root: a window that starts "
+                "earlier may hold the tail of the start-up rise.")
     if btable:
         parts += ["", "## Both boundary types on the same packings", "",
                   "Each stored run beside its twin: the same packing and scene with the other "
@@ -542,7 +568,8 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "same grains, so they are compared record by record over the depths both "
                   "are steady (the blocking SEM of the difference series, "
                   "`analysis/bracket.py`); converged where both are steady and the difference "
-                  f"with its 95 % interval lies within {float(a.get('bracket_tol', 0.1)):.0%}.",
+                  f"with its 95 % interval lies within {float(a.get('bracket_tol', 0.1)):.0%}."
+                  + own_rule(float(a.get("bracket_rule_min_start_root", sweep_start))),
                   "", btable.rstrip("\n")]
     wtable = width_markdown(ds)
     if wtable:
@@ -555,7 +582,11 @@ def write_report(sweep_path, figures_dir, out_md, bench_records=None,
                   "width refused as an ensemble (its steady packings' mean curve trending: "
                   "`steady.ensemble_gate`, the sweep's gate), lie within "
                   f"{float(a.get('width_tol', 0.05)):.0%} of the wider one with the 95 % "
-                  "interval included (the chamber study's successive-size rule).", "",
+                  "interval included (the chamber study's successive-size rule)."
+                  + "".join(own_rule(start, "The series " + ", ".join(names) + (
+                      " are" if len(names) > 1 else " is"),
+                      "they were" if len(names) > 1 else "it was")
+                      for start, names in _series_by_start(ds).items()), "",
                   wtable.rstrip("\n")]
     etables = []
     from .analysis.chamber import ensemble_markdown

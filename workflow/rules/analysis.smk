@@ -140,6 +140,8 @@ rule stored_report:
         reduction_ratios=config["sweep"]["push_ratios"],
         force_ratios=config["analysis"]["force_ratios"],
         steady=config.get("steady", {}),
+        # a stored bracket / width folder judged by the rule it was made under
+        stored_steady=config["analysis"].get("stored_steady", {}),
         fig8_ratios=config["sweep"]["push_ratios"],
     threads: 1
     conda:

@@ -206,6 +206,17 @@ properties:
       stored_triaxial: {type: string, description: "a stored periodic triaxial test (e.g. docs/reproduction/triaxial_sizes/tests/periodic_n8000_p0.41_s0.h5) whose peak angle the stored_report's pile line uses"}
       stored_bracket: {type: string, description: "a folder of run files with the other boundary type (penetration.walls) on the same packings as stored runs (e.g. docs/reproduction/converged/bracket), each compared with its twin in the stored_report; absent for none"}
       stored_widths: {type: [string, array], items: {type: string}, description: "a folder of run files of one scene at two or more chamber widths, or a list of such folders, one series each (e.g. docs/reproduction/widths/rounds), the successive-size verdict in the stored_report and Fig. 5 (a); absent for none"}
+      stored_steady:
+        type: object
+        description: "{folder: overrides of the steady section}: the stored_bracket and stored_widths runs of that folder judged by the rule they were made under (e.g. {min_start_root: 0} for series stopped before the late window start), the report saying so; absent: every folder by the profile's steady rule"
+        additionalProperties:
+          type: object
+          properties:
+            min_start_root: {type: number, minimum: 0}
+            min_start_d50: {type: number, minimum: 0}
+            min_travel_root: {type: number, exclusiveMinimum: 0}
+            min_travel_d50: {type: number, exclusiveMinimum: 0}
+          additionalProperties: false
       chamber_study: {type: array, items: {type: string}, description: "stored chamber-study analysis files (e.g. docs/reproduction/chamber/analysis_ratio~6.8.h5), one Fig. 5 panel each, that the report draws on; [] for none"}
     required: [force_ratios]
   speed_vs_error:

@@ -1,5 +1,5 @@
 """Snakemake script: the committed runs of a profile with sweep.stored_runs (the converged
-profile's pieces, docs/reproduction/converged/runs/) -> their analysis, figures and report,
+profile's pieces, docs/reproduction/converged/long7/runs/ and runs/) -> their analysis, figures and report,
 whatever points are stored so far (the full analysis needs every point: rule analyse).
 
 Expects: input.runs (the stored run files), input.bench (their benchmark TSVs),
@@ -9,7 +9,8 @@ packing for Fig. 7 and <F_tip>/<F_particles>; optional), input.bracket (stored r
 other boundary type on the same packings; optional), input.bracket_twins (the runs they pair
 with where the profile's are another scene; optional), input.widths (stored runs of one scene at
 several chamber widths; optional), output.sweep, output.figures (a
-folder), output.report, params (reduction_ratios, force_ratios, steady, fig8_ratios), log[0].
+folder), output.report, params (reduction_ratios, force_ratios, steady, stored_steady,
+fig8_ratios), log[0].
 """
 from pathlib import Path
 
@@ -33,7 +34,8 @@ with logged(sm) as log:
                  chamber_study=as_list(named(sm.input, "chamber_study")),
                  bracket=as_list(named(sm.input, "bracket")),
                  bracket_twins=as_list(named(sm.input, "bracket_twins")),
-                 widths=as_list(named(sm.input, "widths")))
+                 widths=as_list(named(sm.input, "widths")),
+                 stored_steady=dict(getattr(sm.params, "stored_steady", None) or {}))
     folder = Path(sm.output.figures)
     folder.mkdir(parents=True, exist_ok=True)
     names = plots.FIGURE_NAMES

@@ -28,7 +28,7 @@ from .. import store
 from . import contact_forces as cf
 from . import paper, pile_theory, regression
 from .bracket import bracket_dataset
-from .width import width_dataset
+from .width import rule_for, width_dataset
 from .steady_state import SteadyRule, blocking_sem
 from .runs import series, window_mean
 from .sweep import collect, collect_sensitivity, ensemble, read_run_attrs, unique_paths
@@ -252,7 +252,7 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
             sensitivity_chamber=(), sensitivity_velocity=(), boundary=1.0,
             reduction_ratios=(0.1, 6.8), force_ratios=(0.03, 6.8), bins=40, a=pile_theory.A,
             steady=None, triaxial_walls_path=None, chamber_study=(), bracket=(), widths=(),
-            bracket_twins=()):
+            bracket_twins=(), stored_steady=None):
     """Collect the sweep and compute every headline number; write ``out_path`` if given.
 
     run_paths: the sweep's run files (growth and push). packing_path: the compacted packing
@@ -273,6 +273,9 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
     profile's own runs come first.
     widths: run files of one scene at two or more chamber widths (analysis/width.py), the
     successive-size verdict as width_run_*, width_size_*, width_check_*.
+    stored_steady: {folder: overrides of ``steady``}: the bracket and width runs of a folder
+    judged by the rule they were made under (e.g. min_start_root 0 for series stopped before
+    the late window start), recorded as bracket_rule_min_start_root / width_run_rule_*.
     Returns the Dataset (its names: docs/architecture.md, "The result store").
     """
     t0 = time.perf_counter()
@@ -414,17 +417,22 @@ def analyse(run_paths, packing_path=None, triaxial_path=None, out_path=None,
 
     for k, path in enumerate(chamber_study):
         ds = attach_chamber_study(ds, attrs, path, k)
+    rules = {folder: SteadyRule.from_config(dict(steady or {}, **dict(over or {})))
+             for folder, over in (stored_steady or {}).items()}
     if bracket:
-        bds = bracket_dataset(list(bracket), list(run_paths) + list(bracket_twins), rule)
+        brule = rule_for(list(bracket)[0], rule, rules)
+        bds = bracket_dataset(list(bracket), list(run_paths) + list(bracket_twins), brule)
         attrs.update(bds.attrs)
+        attrs["bracket_rule_min_start_root"] = float(brule.min_start_root)
         ds = xr.merge([ds, bds], combine_attrs="override")
     if widths:
-        wds = width_dataset(list(widths), rule)
+        wds = width_dataset(list(widths), rule, rules=rules)
         attrs.update(wds.attrs)
         ds = xr.merge([ds, wds], combine_attrs="override")
 
     config = dict(boundary=boundary, reduction_ratios=list(reduction_ratios),
                   steady=dataclasses.asdict(rule),
+                  stored_steady={str(k): dict(v or {}) for k, v in (stored_steady or {}).items()},
                   force_ratios=list(force_ratios), bins=bins, a=a,
                   inputs=dict(runs=[str(x) for x in run_paths],
                               packing=str(packing_path), triaxial=str(triaxial_path),

@@ -73,13 +73,22 @@ def _far_field(r, cfg):
     return float(largest_scale(ref, float(r["D_root"]), float(r["D50"])))
 
 
-def width_runs(paths, rule=None):
-    """One dict per run file: its scene, width [D_root], packing seed, steady result and its
-    mean over its group's common depth window."""
-    rule = SteadyRule() if rule is None else rule
+def rule_for(path, rule=None, rules=None):
+    """The steady rule a stored run is judged by: ``rules[<its folder>]`` where given (the
+    rule a committed series was made under, analysis.stored_steady), else ``rule``."""
+    folder = os.path.normpath(os.path.dirname(os.path.normpath(str(path))))
+    mine = {os.path.normpath(str(k)): v for k, v in (rules or {}).items()}.get(folder)
+    return mine if mine is not None else (SteadyRule() if rule is None else rule)
+
+
+def width_runs(paths, rule=None, rules=None):
+    """One dict per run file: its scene, width [D_root], packing seed, steady result (by
+    ``rule_for``: its folder's rule in ``rules``, else ``rule``) and its mean over its
+    group's common depth window."""
     rows = []
     for p in paths:
-        r, cfg = run_result(p, rule), _config(p)
+        mine = rule_for(p, rule, rules)
+        r, cfg = run_result(p, mine), _config(p)
         folder = os.path.dirname(os.path.normpath(str(p)))
         rows.append(dict(
             path=str(p), file=os.path.basename(str(p)), series=os.path.basename(folder),
@@ -103,7 +112,9 @@ def width_runs(paths, rule=None):
             soil_porosity_ahead=float(r.get("soil_porosity_ahead", math.nan)),
             soil_porosity_near=float(r.get("soil_porosity_near", math.nan)),
             compaction_friction_deg=float(r.get("packing_compaction_friction_deg", math.nan)),
-            porosity_judged=judged(r)))
+            porosity_judged=judged(r),
+            # the earliest window start of the rule that judged it [D_root] (above ratio_split)
+            rule_min_start_root=float(mine.min_start_root)))
     keys = {}
     for row in rows:
         keys.setdefault(row["scene"], len(keys))
@@ -156,7 +167,7 @@ def width_sizes(rows):
     return out
 
 
-def width_ensembles(runs, sizes, rule=None):
+def width_ensembles(runs, sizes, rule=None, rules=None):
     """Each width's steady packings as an ensemble (``steady_state.ensemble_steady_test``,
     the sweep's gate): their mean curve over their common window. Adds to every size
     ensemble_reason ('steady', 'trend', 'no common window', 'no fit'; 'n/a' below two steady
@@ -164,8 +175,8 @@ def width_ensembles(runs, sizes, rule=None):
     mean curve trends and ``rule.ensemble_gate`` is set (the width then takes no part in a
     verdict: each packing flat within its own resolution, their mean still rising). Its
     packings still count in the group's pooled packing spread (their means scatter as
-    packings do; the trend is the ensemble's, not the spread's)."""
-    rule = SteadyRule() if rule is None else rule
+    packings do; the trend is the ensemble's, not the spread's). A group is judged by its
+    runs' rule (``rule_for``: one folder, one rule)."""
     for s in sizes:
         ok = [r for r in runs if r["group"] == s["group"] and
               r["width_D_root"] == s["width_D_root"] and r["steady"]]
@@ -173,14 +184,15 @@ def width_ensembles(runs, sizes, rule=None):
                  ensemble_window_D_root=math.nan, refused=False)
         if len(ok) < 2:
             continue
+        rule_g = rule_for(ok[0]["path"], rule, rules)
         d_root = ok[0]["D_root"]
         e = ensemble_steady_test([series(r["path"]) for r in ok], [r["start"] for r in ok],
                                  [r["travel"] for r in ok], d_root, d_root / ok[0]["ratio"],
-                                 rule)
+                                 rule_g)
         s.update(ensemble_reason=e["reason"] or "steady", ensemble_trend=float(e["trend"]),
                  ensemble_trend_ci=float(e["trend_ci"]),
                  ensemble_window_D_root=float(e["window_D_root"]),
-                 refused=bool(rule.ensemble_gate and e["reason"] == "trend"))
+                 refused=bool(rule_g.ensemble_gate and e["reason"] == "trend"))
     return sizes
 
 
@@ -207,11 +219,12 @@ def width_checks(sizes, tol=0.05):
     return out
 
 
-def width_dataset(paths, rule=None, tol=0.05):
+def width_dataset(paths, rule=None, tol=0.05, rules=None):
     """The runs (dim width_run), the widths (dim width_size) and the checks (dim
-    width_check) as variables width_run_*, width_size_*, width_check_* (attrs width_tol)."""
-    runs = width_runs(list(paths), rule)
-    sizes = width_ensembles(runs, width_sizes(runs), rule)
+    width_check) as variables width_run_*, width_size_*, width_check_* (attrs width_tol);
+    ``rules``: a folder's own steady rule (``rule_for``)."""
+    runs = width_runs(list(paths), rule, rules)
+    sizes = width_ensembles(runs, width_sizes(runs), rule, rules)
     checks = width_checks(sizes, tol)
     ds = xr.Dataset(attrs={"width_tol": float(tol)})
     units = {"pressure": "Pa", "sem": "Pa", "sigma": "Pa", "packing_sd": "Pa",
@@ -279,16 +292,18 @@ def width_markdown(ds):
                if np.isfinite(float(s["sigma"])) else "-")
             + f" | {float(s['common_pressure']) / 1e6:.4g} | {_ensemble_cell(s)} |")
     lines += ["", "| series | run | width [D_root] | packing | steady mean [MPa] (trend +/- 95 %, window "
-              "from) | travel [D_root] | largest overlap [R] | soil ahead of the tip, porosity "
-              "within 0.5 / 1 D_root | compaction's friction [deg] (porosity judged) |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "from) | earliest window start [D_root] | travel [D_root] | largest overlap [R] | "
+              "soil ahead of the tip, porosity within 0.5 / 1 D_root | compaction's friction "
+              "[deg] (porosity judged) |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in _rows(ds, "width_run"):
         val = (f"{float(r['pressure']) / 1e6:.4g} +/- {float(r['sem']) / 1e6:.2g} "
                f"({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%}, from "
                f"{float(r['start_D_root']):.2f} D_root)" if bool(r["steady"]) else
                f"not steady ({float(r['trend']):+.1%} +/- {float(r['trend_ci']):.1%})")
+        start = _num(r.get("rule_min_start_root", math.nan), "g")
         lines.append(f"| {r['series']} | {r['file']} | {float(r['width_D_root']):g} | {int(r['seed'])} | {val} | "
-                     f"{float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} | "
+                     f"{start} | {float(r['travel_D_root']):.2f} | {float(r['max_overlap']):.2f} | "
                      f"{_num(r['soil_porosity_ahead'], '.3f')} / {_num(r['soil_porosity_near'], '.3f')} | "
                      f"{_num(r['compaction_friction_deg'], '.2f')} ({r['porosity_judged']}) |")
     checks = _rows(ds, "width_check")
