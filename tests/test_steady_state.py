@@ -280,7 +280,7 @@ def _run(folder, seed=""):
                 float(ds.attrs["D50"]))
 
 
-def test_converged_rule_refuses_a_saturating_rise_over_3_root_not_over_6():
+def test_five_root_rule_refuses_a_saturating_rise_over_3_root_not_over_6():
     """p = P (1 - exp(-x / 0.6 D_root)) (within 1.5 % of P from 2.5 D_root on, as measured at
     6.8) plus AR(1) noise of the measured plateau's size and memory (4 % of P, lag-1
     correlation 0.97 at 1,000 records over 6 D_root; long6/). Over 3 D_root the former 1 D_root
@@ -339,7 +339,7 @@ def test_committed_transient_tails_fail_and_the_plateau_passes():
 CONVERGED_RUNS = REPO / "docs" / "reproduction" / "converged" / "runs"
 
 
-def test_converged_rule_refuses_a_ten_percent_ramp_over_6_root():
+def test_five_root_rule_refuses_a_ten_percent_ramp_over_6_root():
     """A ramp of 10 % per 2 D_root (the window) over 6 D_root of travel, with the measured
     plateau's noise (4 % of P, lag-1 correlation 0.97 at 1,000 records): the converged rule
     refuses at least 90 of 100 realizations (96 measured; MSER searching up to the last
@@ -538,3 +538,38 @@ def test_the_window_start_in_the_config():
     assert SteadyRule.from_config({"min_start_d50": 4.0}).min_start_d50 == 4.0
     with pytest.raises(Exception, match="min_start_root"):
         cfgmod.validate({"penetration": {"stop": {"min_start_root": -1.0}}})
+
+
+def test_the_long7_stop_rule_stops_past_the_rise_and_confirms():
+    """config/converged.yaml's stop rule (MSER from 2.5 D_root, a 2 D_root window, confirmed
+    1 D_root on), replayed on the committed series every 10 records: the 6 D_root plateau
+    (long6) first passes at 4.56 D_root (the earliest a pass can come is 4.5) and stops at
+    5.56, its mean within 1 % of the whole series' under the profile's rule; the tall 40 D_root
+    run (rise to about 4.5 D_root) first passes only at 6.39 D_root, so it is not stopped
+    within its 7 D_root and the analysis judges it at the limit (steady, 16.38 MPa); the tall
+    20 D_root run stops at 6.26 D_root within 0.5 % of its whole-series mean."""
+    from rootsweep.scenes.penetration import stop_confirm
+    steady, stop, every, pen = _converged_stop()
+    assert stop.min_start_root == 2.5 and steady.min_start_root == 2.5
+    x, y, d, d50 = _run("long6")
+    confirm = stop_confirm(pen, d, d50)
+    n, first = replay_stop(x, y, d, d50, stop, every, confirm)
+    assert x[first - 1] / d == pytest.approx(4.56, abs=0.01)
+    assert x[n - 1] / d == pytest.approx(5.56, abs=0.01)
+    full = steady_test(x, y, d, d50, steady)
+    assert full["steady"]
+    assert steady_test(x[:n], y[:n], d, d50, stop)["mean"] == pytest.approx(full["mean"], rel=0.01)
+    for name, first_at, stop_at, mean in (("growth_r6.8_c272_v1_analytic_sp0.8_m1.h5", 6.39, None, 16.38),
+                                          ("growth_r6.8_c136_v1_analytic_sp0.8_m1.h5", 5.23, 6.26, 15.49)):
+        with xr.open_dataset(P039 / "tall" / name, engine="h5netcdf") as ds:
+            x, y, d = ds["depth"].values, ds["pressure"].values, float(ds.attrs["D_root"])
+        n, first = replay_stop(x, y, d, D50, stop, every, confirm)
+        assert x[first - 1] / d == pytest.approx(first_at, abs=0.01), name
+        whole = steady_test(x, y, d, D50, steady)
+        assert whole["steady"] and whole["mean"] / 1e6 == pytest.approx(mean, abs=0.01), name
+        if stop_at is None:
+            assert n is None, name
+        else:
+            assert x[n - 1] / d == pytest.approx(stop_at, abs=0.01), name
+            cut = steady_test(x[:n], y[:n], d, D50, stop)
+            assert cut["mean"] == pytest.approx(whole["mean"], rel=0.005), name
