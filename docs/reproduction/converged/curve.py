@@ -18,7 +18,7 @@ for f in files:
     name = f.split("/")[-1].replace("_v1_analytic_sp0.8_m1.h5", "")
     soil = ds.attrs.get("soil_porosity_near")
     # the folder and the soil within 1 D_root: runs of one name from several series apart
-    label = f"{Path(f).parent.name}/{name}" + (f", soil {float(soil):.3f}" if soil is not None else "")
+    label = f"{Path(f).parent.parent.name}/{Path(f).parent.name}/{name}" + (f", soil {float(soil):.3f}" if soil is not None else "")
     ax.plot(d, ds["pressure"].values / 1e6, lw=1, label=label)
     print(f, ds.attrs["stop_reason"], ds.attrs["steps"], float(ds["max_overlap"].max()), ds.attrs.get("soil_porosity_near"))
 ax.set_xlabel("depth / D_root"); ax.set_ylabel("pressure (MPa)"); ax.legend(fontsize=7); ax.grid(alpha=.3)
