@@ -274,6 +274,20 @@ def test_stored_runs_folders_are_searched_in_order(tmp_path):
     assert all(g[0][1].startswith(str(first)) for g in groups[1:])
 
 
+def test_stored_steady_names_only_stored_folders():
+    """analysis.stored_steady: the converged profile's folders pass; a folder that is neither
+    the stored bracket nor a stored width series is refused, named, before any analysis."""
+    import yaml
+    from snakemake.utils import update_config
+    cfg = copy.deepcopy(CONFIG)
+    update_config(cfg, yaml.safe_load(open("config/converged.yaml")))
+    got = SweepPlan(cfg).stored_steady()
+    assert got["docs/reproduction/widths/rounds"] == {"min_start_root": 0.0}
+    cfg["analysis"]["stored_steady"]["docs/reproduction/widths/typo"] = {"min_start_root": 0.0}
+    with pytest.raises(ValueError, match="widths/typo"):
+        SweepPlan(cfg).stored_steady()
+
+
 @pytest.mark.parametrize("profile", sorted(glob.glob("config/*.yaml")))
 def test_every_profile_validates_against_the_workflow_schema(profile):
     """Each profile, merged onto config/config.yaml as `--configfile` does, passes the

@@ -141,7 +141,7 @@ rule stored_report:
         force_ratios=config["analysis"]["force_ratios"],
         steady=config.get("steady", {}),
         # a stored bracket / width folder judged by the rule it was made under
-        stored_steady=config["analysis"].get("stored_steady", {}),
+        stored_steady=PLAN.stored_steady(),
         fig8_ratios=config["sweep"]["push_ratios"],
     threads: 1
     conda:

@@ -270,6 +270,23 @@ class SweepPlan:
             out += sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.endswith(".h5"))
         return out
 
+    def stored_steady(self):
+        """analysis.stored_steady ({folder: overrides of steady}) checked: every folder is the
+        stored_bracket folder or one of stored_widths, else a ValueError naming it (a key that
+        judges nothing is a typo, not a choice)."""
+        an = self.config.get("analysis") or {}
+        over = an.get("stored_steady") or {}
+        widths = an.get("stored_widths") or []
+        known = {os.path.normpath(f) for f in ([widths] if isinstance(widths, str) else widths)}
+        if an.get("stored_bracket"):
+            known.add(os.path.normpath(an["stored_bracket"]))
+        for folder in over:
+            if os.path.normpath(str(folder)) not in known:
+                raise ValueError(f"analysis.stored_steady: {folder!r} is neither "
+                                 "analysis.stored_bracket nor one of analysis.stored_widths "
+                                 f"({sorted(known)}): it would judge no run")
+        return {str(k): dict(v or {}) for k, v in over.items()}
+
     def is_stored(self, path):
         folder = os.path.dirname(os.path.normpath(path))
         return any(folder == os.path.normpath(f) for f in self.stored_folders)
