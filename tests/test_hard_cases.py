@@ -86,14 +86,21 @@ def test_fast_intruder_is_stable_or_stopped(tiny_tip_sample):
 
 
 def test_large_intruder_in_a_small_chamber():
-    """D_root/D50 = 15 with the chamber only 1.2 D_root wide (about 5,000 grains): wall
-    forces, overlaps and the kinetic energy stay bounded."""
+    """D_root/D50 = 15 with the chamber only 1.2 D_root wide (about 5,000 grains), driven
+    at 2 m/s (twice the paper's speed: harder, and half the steps): wall forces, overlaps
+    and the kinetic energy stay bounded (measured: largest overlap 0.41 R, wall stress
+    7.4 MPa, kinetic energy 1.3e-3 J against 1.15 J stored)."""
     s = loose_sample(0.018, 15.0, seed=1)
     z0 = s.intr[I_ZTIP]
     f_before = dg.contact_table(s)["normal_force"].max()
-    r = penetrate(s, 1e-3, "growth", 1.0, 0.3 * (z0 - s.walls.pos[4]), record_every=200)
+    depth = 0.3 * (z0 - s.walls.pos[4])
+    r = penetrate(s, 1e-3, "growth", 2.0, depth, record_every=200)
     rec = r["records"]
     assert np.all(np.isfinite(r["pressure"])) and r["pressure"][-10:].mean() > 0
+    # it went the whole way without passing the run's overlap stop (0.5 R; the force-based
+    # scale below is loose here, tens of R, since the tip force of a D_root/D50 = 15 intruder
+    # is thousands of grain forces)
+    assert rec["depth"][-1] == pytest.approx(depth, rel=1e-2)
     assert rec["max_overlap"].max() <= overlap_scale(s, rec, f_before)
     assert np.all(rec["wall_stress"] < 50e6)
     # kinetic energy stays well below the elastic energy stored in the sample

@@ -272,6 +272,10 @@ def test_stored_runs_folders_are_searched_in_order(tmp_path):
     groups = p.point_pieces(6.8)
     assert groups[0][0][1] == str(first.parent / "points" / "r6.8.md")
     assert all(g[0][1].startswith(str(first)) for g in groups[1:])
+    # a run stored in front of a same-named one in a later folder is said to hide it
+    assert p.shadowed(str(first / both)) == [str(second / both)]
+    assert p.shadowed(str(first / only2)) == [str(second / only2)]
+    assert p.shadowed(str(first / "growth_r2_c136_v1_analytic_sp0.8_m1.h5")) == []
 
 
 def test_stored_steady_names_only_stored_folders():

@@ -10,7 +10,9 @@ config/converged.yaml); a run is stored with its benchmark and log or not at all
 a point's seeds can be committed, and the rest run later. A stored piece is never replaced
 by a different one unless --replace is given (rootsweep.plan.stored: a run on a recompaction
 of its packing would otherwise rewrite the stored compaction log of the runs already there);
-nothing is copied when one would be.
+nothing is copied when one would be. New pieces go to the first sweep.stored_runs folder; a
+run stored there in front of a same-named run in a later folder (one made under an earlier
+rule) is said to hide it (SweepPlan.shadowed), and the later copy is left as it was.
 """
 
 import copy
@@ -45,6 +47,10 @@ def main(argv):
         except (StoreConflict, FileNotFoundError) as err:
             sys.exit(f"store_point: point {ratio}: {err}")
         todo += copies
+        for _, dst in copies:
+            for old in plan.shadowed(dst) if dst.endswith(".h5") else ():
+                print(f"point {ratio}: {dst} will be read in place of {old} (a later "
+                      "sweep.stored_runs folder), which stays as the record of its rule")
         for n in notes:
             print(f"point {ratio}: {n}")
     for line in copy_pieces(todo):

@@ -287,6 +287,14 @@ class SweepPlan:
                                  f"({sorted(known)}): it would judge no run")
         return {str(k): dict(v or {}) for k, v in over.items()}
 
+    def shadowed(self, path):
+        """The copies of a run in the later sweep.stored_runs folders, which a copy in the
+        first folder hides (stored() reads the first folder that holds one): a run stored
+        under the profile's rule in front of one of an earlier rule, said when it is stored."""
+        name = os.path.basename(path)
+        return [os.path.join(f, name) for f in self.stored_folders[1:]
+                if os.path.exists(os.path.join(f, name))]
+
     def is_stored(self, path):
         folder = os.path.dirname(os.path.normpath(path))
         return any(folder == os.path.normpath(f) for f in self.stored_folders)
