@@ -129,6 +129,13 @@ def test_headline_agreement_is_stated_honestly():
     assert phi[3] == "differs by -21.3 %"
     empty = headline_rows({})
     assert all(len(r) == 4 for r in empty) and "not computed" in empty[0][3]
+    # no rigid-wall triaxial test beside the pile-theory input: no row for it; no angle at
+    # all: "n/a", not "n/a°"
+    assert sum(r[0].startswith("friction angle") for r in headline_rows(a)) == 1
+    phi0 = next(r for r in empty if r[0].startswith("friction angle"))
+    assert phi0[2] == "n/a" and "beside it" not in " ".join(r[0] for r in empty)
+    both = headline_rows(dict(a, walls_friction_angle_deg=33.0, walls_friction_angle_boundary="walls"))
+    assert [r[2] for r in both if r[0].startswith("friction angle")] == ["30°", "33°"]
 
 
 def test_benchmark_joined_with_its_run():

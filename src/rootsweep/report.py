@@ -144,8 +144,11 @@ def headline_rows(attrs):
     for prefix, what in (("", "pile-theory input"), ("walls_", "beside it")):
         phi = a.get(f"{prefix}friction_angle_deg", math.nan)
         where = _triaxial_basis(a, prefix)
+        if prefix and not _finite(phi):
+            continue  # no rigid-wall test beside the pile-theory input: no row
         rows.append((f"friction angle of the soil, triaxial peak ({where}; {what})",
-                     f"{paper.FRICTION_ANGLE_DEG}°", f"{_fmt(phi, 3)}°",
+                     f"{paper.FRICTION_ANGLE_DEG}°",
+                     f"{_fmt(phi, 3)}°" if _finite(phi) else "n/a",
                      agree_relative(phi, paper.FRICTION_ANGLE_DEG)))
         cs = a.get(f"{prefix}critical_state_angle_deg", math.nan)
         if _finite(cs):
