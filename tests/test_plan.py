@@ -287,9 +287,16 @@ def test_stored_steady_names_only_stored_folders():
     update_config(cfg, yaml.safe_load(open("config/converged.yaml")))
     got = SweepPlan(cfg).stored_steady()
     assert got["docs/reproduction/widths/rounds"] == {"min_start_root": 0.0}
-    cfg["analysis"]["stored_steady"]["docs/reproduction/widths/typo"] = {"min_start_root": 0.0}
+    bad = copy.deepcopy(cfg)
+    bad["analysis"]["stored_steady"]["docs/reproduction/widths/typo"] = {"min_start_root": 0.0}
     with pytest.raises(ValueError, match="widths/typo"):
-        SweepPlan(cfg).stored_steady()
+        SweepPlan(bad).stored_steady()
+    # an override that makes no rule is named with its folder, at DAG time
+    bad = copy.deepcopy(cfg)
+    bad["analysis"]["stored_steady"]["docs/reproduction/widths/rounds"] = {"min_start_rot": 0.0}
+    with pytest.raises(ValueError, match=r"stored_steady\['docs/reproduction/widths/rounds'\].*"
+                                         r"min_start_rot"):
+        SweepPlan(bad).stored_steady()
 
 
 @pytest.mark.parametrize("profile", sorted(glob.glob("config/*.yaml")))

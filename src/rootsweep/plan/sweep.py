@@ -22,6 +22,13 @@ from ..scenes.sample import tall_chamber
 from ..workflow import fmt
 
 
+def _folders(value):
+    """A config value that is a folder or a list of folders, as a list ([] for none)."""
+    if not value:
+        return []
+    return [value] if isinstance(value, str) else list(value)
+
+
 def seeds_at(ratio, sweep, mode=None):
     """sample.seed values of the sweep point at D_root/D50 = ratio (and mode; None: every
     packing the point needs) for a profile's sweep section: a point listed in point_seeds
@@ -113,8 +120,7 @@ class SweepPlan:
         sw = config["sweep"]
         # committed run files (sweep.stored_runs: a folder, or folders searched in order): a
         # run found there is an input, not a job; new pieces are stored in the first folder
-        folders = sw.get("stored_runs") or []
-        self.stored_folders = [folders] if isinstance(folders, str) else list(folders)
+        self.stored_folders = _folders(sw.get("stored_runs"))
         self.stored_runs = self.stored_folders[0] if self.stored_folders else None
         # seeds are read where needed (seeds_at); only their ratios are checked here, and
         # that point_seeds gives a (ratio, mode) one list
@@ -258,11 +264,8 @@ class SweepPlan:
         """Committed runs of one scene at several chamber widths (analysis.stored_widths: a
         folder of run files, or a list of folders, one series each: analysis/width.py);
         [] without."""
-        folders = (self.config.get("analysis") or {}).get("stored_widths")
-        if not folders:
-            return []
         out = []
-        for folder in [folders] if isinstance(folders, str) else list(folders):
+        for folder in _folders((self.config.get("analysis") or {}).get("stored_widths")):
             if not os.path.isdir(folder):
                 raise ValueError(f"analysis.stored_widths: {folder!r} is not a folder (a folder "
                                  "of run files of one scene at several chamber widths, or a "
@@ -273,18 +276,24 @@ class SweepPlan:
     def stored_steady(self):
         """analysis.stored_steady ({folder: overrides of steady}) checked: every folder is the
         stored_bracket folder or one of stored_widths, else a ValueError naming it (a key that
-        judges nothing is a typo, not a choice)."""
+        judges nothing is a typo, not a choice); its overrides, merged onto ``steady``, make a
+        rule (analysis.steady_state.SteadyRule.from_config), else a ValueError naming the
+        folder, before the analysis job starts."""
+        from ..analysis.steady_state import SteadyRule
         an = self.config.get("analysis") or {}
         over = an.get("stored_steady") or {}
-        widths = an.get("stored_widths") or []
-        known = {os.path.normpath(f) for f in ([widths] if isinstance(widths, str) else widths)}
+        known = {os.path.normpath(f) for f in _folders(an.get("stored_widths"))}
         if an.get("stored_bracket"):
             known.add(os.path.normpath(an["stored_bracket"]))
-        for folder in over:
+        for folder, keys in over.items():
             if os.path.normpath(str(folder)) not in known:
                 raise ValueError(f"analysis.stored_steady: {folder!r} is neither "
                                  "analysis.stored_bracket nor one of analysis.stored_widths "
                                  f"({sorted(known)}): it would judge no run")
+            try:
+                SteadyRule.from_config(dict(self.config.get("steady") or {}, **dict(keys or {})))
+            except (TypeError, ValueError) as err:
+                raise ValueError(f"analysis.stored_steady[{folder!r}]: {err}") from None
         return {str(k): dict(v or {}) for k, v in over.items()}
 
     def shadowed(self, path):
