@@ -22,20 +22,32 @@ SERIES = ("depth", "tip_force", "shaft_force", "pressure", "tip_contacts", "shaf
           "tip_contact_force", "tip_contact_record", "time")
 
 
-@pytest.fixture(scope="module")
-def intruder_packing(tmp_path_factory):
-    d = tmp_path_factory.mktemp("ckpt")
-    cfg = cfgmod.validate({"sample": {
+def _sample(method="walls", every=0):
+    """The small intruder packing of every test here (ratio 2, 2,000-odd grains, loose
+    tolerances): its compaction as a sample config, the same one `rootsweep compact` reads."""
+    return {"sample": {
         "D_chamber": 0.006, "H_chamber": 0.010, "porosity": 0.45, "porosity_tol": 0.05,
         "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
         "intruder": {"ratio": 2.0, "tip_height": 0.006},
-        "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": method,
+                       "checkpoint_every": every}}}
+
+
+@pytest.fixture(scope="module")
+def walls_compaction():
+    """The wall protocol run once, never interrupted: the packing the penetration tests
+    start from and the reference the resumed compaction must equal."""
+    cfg = cfgmod.validate(_sample())
     s, _ = compact(cfg["sample"])
-    import json
-    attrs = dict(config=json.dumps(cfg), D50=1e-3, D_chamber=0.006, H_chamber=0.010,
-                 pressure_target=1e5, porosity_target=0.45)
-    path = d / "packing.h5"
-    store.write(packing.to_dataset(s, attrs), path)
+    return cfg, s.state_sha256(), s.steps, packing.to_dataset(s, dict(
+        config=json.dumps(cfg), D50=1e-3, D_chamber=0.006, H_chamber=0.010,
+        pressure_target=1e5, porosity_target=0.45))
+
+
+@pytest.fixture(scope="module")
+def intruder_packing(tmp_path_factory, walls_compaction):
+    path = tmp_path_factory.mktemp("ckpt") / "packing.h5"
+    store.write(walls_compaction[3], path)
     return path
 
 
@@ -125,12 +137,7 @@ def test_checkpoint_of_other_settings_is_not_resumed(intruder_packing, tmp_path)
 # ---- compaction (rootsweep compact writes <out>.ckpt every compaction.checkpoint_every steps)
 
 def _compaction_config(path, method, every):
-    path.write_text(yaml.safe_dump({"sample": {
-        "D_chamber": 0.006, "H_chamber": 0.010, "porosity": 0.45, "porosity_tol": 0.05,
-        "stress_tol": 0.05, "unbalanced_tol": 0.1, "time_step": "spectral", "safety": 0.8,
-        "intruder": {"ratio": 2.0, "tip_height": 0.006},
-        "compaction": {"friction_start_deg": 10.0, "chunk": 500, "method": method,
-                       "checkpoint_every": every}}}))
+    path.write_text(yaml.safe_dump(_sample(method, every)))
     return path
 
 
@@ -166,14 +173,14 @@ class _Stop(Exception):
     pass
 
 
-def test_compaction_resumed_in_process_in_each_stage(tmp_path):
+def test_compaction_resumed_in_process_in_each_stage(walls_compaction, tmp_path):
     """The wall protocol stopped after each of several checkpoints (the progress callback
-    raises once a new one is on disk) and resumed each time: the same packing as one run,
-    whatever stage the checkpoint was taken in; a checkpoint of other settings is ignored."""
+    raises once a new one is on disk) and resumed each time: the same packing as the run
+    never interrupted (the module's packing), whatever stage the checkpoint was taken in; a
+    checkpoint of other settings is ignored."""
     from rootsweep.scenes.checkpoint import load_compaction
-    smp = cfgmod.validate(yaml.safe_load(_compaction_config(tmp_path / "c.yaml", "walls",
-                                                            0).read_text()))["sample"]
-    ref, _ = compact(smp)
+    cfg, ref_sha, ref_steps, _ = walls_compaction
+    smp = cfg["sample"]
     ckpt = tmp_path / "x.ckpt"
     seen, stages = set(), set()
 
@@ -188,15 +195,17 @@ def test_compaction_resumed_in_process_in_each_stage(tmp_path):
     while True:
         try:
             s, info = compact(smp, stop_at_new_checkpoint, checkpoint=ckpt,
-                              checkpoint_every=1000, checkpoint_key="k")
+                              checkpoint_every=2500, checkpoint_key="k")
             break
         except _Stop:
             resumed += 1
     assert info["resumed"] and resumed >= 3
-    # resumed in more than one stage, and within a round of the friction's lowering
-    assert {"compact", "lower"} <= {st for st, _ in stages}, stages
+    # resumed in every stage of the protocol (measured: 17 times over its 43,000 steps, the
+    # last in the equilibrium check; every 1,000 steps resumed 42 times, none of them there),
+    # and within a round of the friction's lowering
+    assert {"compact", "lower", "check"} <= {st for st, _ in stages}, stages
     assert any(st == "lower" and k > 0 for st, k in stages), stages
-    assert s.state_sha256() == ref.state_sha256() and s.steps == ref.steps
+    assert s.state_sha256() == ref_sha and s.steps == ref_steps
     assert load_compaction(ckpt, "other settings") is None
 
 

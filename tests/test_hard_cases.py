@@ -16,11 +16,12 @@ from rootsweep.scenes.penetration import penetrate
 from rootsweep.scenes.sample import compact
 
 
-def loose_sample(d_chamber, ratio, seed=0):
+def loose_sample(d_chamber, ratio, seed=0, wall_speed=0.5, **sample):
     cfg = cfgmod.validate({"sample": {
         "D_chamber": d_chamber, "porosity": 0.45, "porosity_tol": 0.05, "stress_tol": 0.05,
-        "unbalanced_tol": 0.1, "seed": seed, "intruder": {"ratio": ratio},
-        "compaction": {"friction_start_deg": 10.0, "chunk": 500}}})
+        "unbalanced_tol": 0.1, "seed": seed, "intruder": {"ratio": ratio}, **sample,
+        "compaction": {"friction_start_deg": 10.0, "chunk": 500,
+                       "max_wall_speed": wall_speed}}})
     s, _ = compact(cfg["sample"])
     return s
 
@@ -87,10 +88,12 @@ def test_fast_intruder_is_stable_or_stopped(tiny_tip_sample):
 
 def test_large_intruder_in_a_small_chamber():
     """D_root/D50 = 15 with the chamber only 1.2 D_root wide (about 5,000 grains), driven
-    at 2 m/s (twice the paper's speed: harder, and half the steps): wall forces, overlaps
-    and the kinetic energy stay bounded (measured: largest overlap 0.41 R, wall stress
-    7.4 MPa, kinetic energy 1.3e-3 J against 1.15 J stored)."""
-    s = loose_sample(0.018, 15.0, seed=1)
+    at 2 m/s (twice the paper's speed: harder, and half the steps) at the spectral time step
+    (safety 0.8: the largest step the core offers; 3,010 steps), the packing's walls servoed
+    at up to 2 m/s (22,000 compaction steps, against 66,000 at the default 0.5 m/s): wall
+    forces, overlaps and the kinetic energy stay bounded (measured: largest overlap 0.36 R,
+    wall stress 7.9 MPa, kinetic energy 1.4e-3 J against 1.3 J stored)."""
+    s = loose_sample(0.018, 15.0, seed=1, wall_speed=2.0, time_step="spectral", safety=0.8)
     z0 = s.intr[I_ZTIP]
     f_before = dg.contact_table(s)["normal_force"].max()
     depth = 0.3 * (z0 - s.walls.pos[4])

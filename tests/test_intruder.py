@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 from hypothesis import example, given, settings, strategies as st
+from scipy.spatial import cKDTree
 
 from rootsweep.dem.intruder import (A_SHAFT_FX, A_TIP_FX, I_VSHAFT, I_VTIP, NACC,
                                     intruder_contacts, intruder_gap, make_intruder)
@@ -32,6 +33,7 @@ def surface_samples(n_theta=1440, n_cone=400, n_shaft=1200):
 
 
 SURF = surface_samples()
+SURF_TREE = cKDTree(SURF)  # the exact nearest sample, as a brute-force scan finds it, faster
 H = R_ROOT / math.tan(math.radians(ALPHA))
 
 
@@ -43,26 +45,26 @@ H = R_ROOT / math.tan(math.radians(ALPHA))
        theta=st.floats(0, 2 * math.pi), r_p=st.floats(0.02 * R_ROOT, 2 * R_ROOT))
 def test_gap_and_normal_match_brute_force(rho, zeta, theta, r_p):
     """Distance and normal from a sphere centre to the flank, apex, rim and shaft against
-    the nearest of 2.3 million surface samples. The samples are at most 0.0044 R apart around
-    and 0.0052 R along, so the nearest sample is within half a cell diagonal, 0.0034 R, of
-    the exact closest point: tolerance 0.004 R on the distance and 0.005 R on the closest
-    point. A wrong branch (rim, apex, flank vs shaft) is off by more than 0.05 R."""
+    the nearest of 2.3 million surface samples (found exactly, by a k-d tree). The samples
+    are at most 0.0044 R apart around and 0.0052 R along, so the nearest sample is within
+    half a cell diagonal, 0.0034 R, of the exact closest point: tolerance 0.004 R on the
+    distance and 0.005 R on the closest point. A wrong branch (rim, apex, flank vs shaft) is
+    off by more than 0.05 R."""
     p = np.array([rho * math.cos(theta), rho * math.sin(theta), zeta])
     t = math.tan(math.radians(ALPHA))
     inside = 0 <= zeta and rho <= min(zeta * t, R_ROOT)
     if inside:
         return  # centres inside the body are covered by the overlap tests below
     gap, nx, ny, nz, on_tip = intruder_gap(p[0], p[1], p[2], r_p, INTR)
-    d_brute = np.sqrt(((SURF - p) ** 2).sum(1))
-    k = int(np.argmin(d_brute))
+    d_near, k = SURF_TREE.query(p)
     if not math.isfinite(gap):
-        assert d_brute[k] >= r_p - 4e-3 * R_ROOT  # out of reach
+        assert d_near >= r_p - 4e-3 * R_ROOT  # out of reach
         return
-    assert gap + r_p == pytest.approx(d_brute[k], abs=4e-3 * R_ROOT)
+    assert gap + r_p == pytest.approx(d_near, abs=4e-3 * R_ROOT)
     n = np.array([nx, ny, nz])
     assert np.linalg.norm(n) == pytest.approx(1.0, abs=1e-12)
     q = p - (gap + r_p) * n  # the closest point must lie on the surface
-    assert np.sqrt(((SURF - q) ** 2).sum(1)).min() < 5e-3 * R_ROOT
+    assert SURF_TREE.query(q)[0] < 5e-3 * R_ROOT
     if abs(SURF[k, 2] - H) > 1e-2 * R_ROOT:  # away from the rim, the feature is clear
         assert on_tip == (SURF[k, 2] < H)
 
