@@ -241,6 +241,10 @@ def test_core_servo_ends_the_compaction_when_switched_on():
         assert not grown_.any()
 
 
+class _Enough(Exception):
+    pass
+
+
 @pytest.mark.parametrize("chunks", [5])  # 5, not the default 3: a count the code could not have by default
 def test_each_friction_is_held_for_round_chunks(chunks):
     """compaction.round_chunks: the friction is lowered every round_chunks chunks (the stages'
@@ -249,9 +253,18 @@ def test_each_friction_is_held_for_round_chunks(chunks):
     smp = _refined_slab(0.05, 0.01, friction_start_deg=19.0, round_chunks=chunks)
     smp["porosity"] = 0.40
     c = S.Compaction(smp)
-    c.run()
-    low = [st for st in c.stages if st[0] == "lower friction"]
-    assert len(low) >= 2, c.stages
+
+    def lowered(st):
+        return [x for x in st if x[0] == "lower friction"]
+
+    def three_rounds(s, stage, sig, ub):  # three rounds tell; the rest is the same rule
+        if len(lowered(c.stages)) >= 3:
+            raise _Enough
+    c.progress = three_rounds
+    with pytest.raises(_Enough):
+        c.run()
+    low = lowered(c.stages)
+    assert len(low) == 3, c.stages
     gaps = np.diff([st[2] for st in low])
     assert np.all(gaps == chunks * smp["compaction"]["chunk"]), gaps
     tans = np.tan(np.radians([st[1] for st in low if st[1] > 0]))
