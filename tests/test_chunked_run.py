@@ -206,17 +206,28 @@ def test_spectral_time_step_travels_to_the_limit(tall_sample):
 LENIENT = dict(min_travel_root=0.3, trend_tol=1.0, min_records=10)
 
 
-def test_a_first_pass_must_pass_again_further_on(tall_sample):
+def _confirm_kw():
+    return dict(record_every=50, walls="lateral_servo", stop_rule=SteadyRule(**LENIENT),
+                check_every=5, stop_confirm=0.3 * RATIO * D50)
+
+
+@pytest.fixture(scope="module")
+def confirmed_run(tall_sample):
+    """The run with its first pass confirmed 0.3 D_root on, never interrupted."""
+    return penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * RATIO * D50, **_confirm_kw())
+
+
+def test_a_first_pass_must_pass_again_further_on(tall_sample, confirmed_run):
     """stop_confirm 0.3 D_root: the run goes on past its first passing check (where the run
     without confirmation stops, with the same records so far) and stops at the first passing
     check at least 0.3 D_root deeper, as replay_stop finds on its own series; the first
     pass's depth is returned."""
     d_root = RATIO * D50
-    rule = SteadyRule(**LENIENT)
-    kw = dict(record_every=50, walls="lateral_servo", stop_rule=rule, check_every=5)
+    kw = _confirm_kw()
+    del kw["stop_confirm"]
+    rule = kw["stop_rule"]
     first = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, **kw)
-    late = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root,
-                     stop_confirm=0.3 * d_root, **kw)
+    late = confirmed_run
     assert first["stop_reason"] == late["stop_reason"] == "steady"
     n0, n = len(first["pressure"]), len(late["pressure"])
     x = late["records"]["depth"]
@@ -229,15 +240,13 @@ def test_a_first_pass_must_pass_again_further_on(tall_sample):
 
 
 def test_a_run_killed_between_its_first_pass_and_its_stop_resumes_to_the_same_stop(
-        tall_sample, tmp_path, monkeypatch):
+        tall_sample, confirmed_run, tmp_path, monkeypatch):
     """The first pass's depth is part of the checkpoint: a run that dies at the check after
     its first pass (the checkpoint written at that pass) resumes to the same stop, bit for bit."""
     from rootsweep.scenes import penetration as pen
     d_root = RATIO * D50
-    rule = SteadyRule(**LENIENT)
-    kw = dict(record_every=50, walls="lateral_servo", stop_rule=rule, check_every=5,
-              stop_confirm=0.3 * d_root)
-    whole = penetrate(_copy(tall_sample), D50, "growth", 1.0, 3.0 * d_root, **kw)
+    kw = _confirm_kw()
+    whole = confirmed_run
     real = pen.stop_check
     seen = []
 
