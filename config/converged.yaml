@@ -138,8 +138,13 @@ sweep:
   seed_ratios: [6.8]
   # six growth packings at 0.1 (push keeps three): one packing's 15 D50 window resolves a
   # trend only to 204-302 %, the ensemble test's resolution shrinks as 1/sqrt(n) (138 % with
-  # three; README, "Steady state you can trust")
-  point_seeds: [{ratio: 0.1, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]}]
+  # three; README, "Steady state you can trust"); six at 0.03 too (session 44): the ensemble
+  # test refused its three packings (their mean curve rose sevenfold over 13 D50, p = 0.003,
+  # a count of rare grain encounters), and only more packings say whether the rise is the
+  # soil's; the new seeds' runs stop with the confirmation (confirm_d50), the first three's
+  # at their first pass
+  point_seeds: [{ratio: 0.1, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]},
+                {ratio: 0.03, seeds: [0, 1, 2, 3, 4, 5], modes: [growth]}]
   # the pieces under the long7 rule first (docs/reproduction/converged/long7/runs/: 4.5, 6.8
   # growth and push on three packings, the quarter tests at 4.5, 6.8 and 10), then the
   # profile's other pieces (runs/: below 3 unchanged by the rule, since there the travel and

@@ -248,7 +248,7 @@ def test_stored_runs_folders_are_searched_in_order(tmp_path):
     """sweep.stored_runs as a list (config/converged.yaml: the long7 pieces before the 5
     D_root ones): a run stored in both is read from the first folder, with that folder's
     benchmarks (<folder>/../benchmarks); one stored only in the second is read from there;
-    new pieces go to the first folder."""
+    new pieces go to the first folder, or to the listed one asked for."""
     first, second = tmp_path / "long7" / "runs", tmp_path / "converged" / "runs"
     for f in (first, second):
         f.mkdir(parents=True)
@@ -272,6 +272,13 @@ def test_stored_runs_folders_are_searched_in_order(tmp_path):
     groups = p.point_pieces(6.8)
     assert groups[0][0][1] == str(first.parent / "points" / "r6.8.md")
     assert all(g[0][1].startswith(str(first)) for g in groups[1:])
+    # or into another of the folders (store_point --into), its parent's points/ and logs/
+    groups = p.point_pieces(0.1, into=str(second) + "/")
+    assert groups[0][0][1] == str(second.parent / "points" / "r0.1.md")
+    assert all(g[0][1].startswith(str(second)) for g in groups[1:])
+    assert all(dst.startswith(str(second.parent)) for g in groups for _, dst in g)
+    with pytest.raises(ValueError, match="not one of sweep.stored_runs"):
+        p.point_pieces(0.1, into=str(tmp_path / "elsewhere"))
     # a run stored in front of a same-named one in a later folder is said to hide it
     assert p.shadowed(str(first / both)) == [str(second / both)]
     assert p.shadowed(str(first / only2)) == [str(second / only2)]

@@ -4,15 +4,18 @@ table (results/points/r<ratio>.md) under the stored folder's parent, so that the
 analysis reads them instead of rerunning them (rootsweep.plan.SweepPlan.point_pieces).
 
     python workflow/scripts/store_point.py config/converged.yaml 6.8 [2.6 ...] [--replace]
+        [--into FOLDER]
 
 Run the point first (snakemake -j2 results/points/r6.8.md --configfile
 config/converged.yaml); a run is stored with its benchmark and log or not at all, so part of
 a point's seeds can be committed, and the rest run later. A stored piece is never replaced
 by a different one unless --replace is given (rootsweep.plan.stored: a run on a recompaction
 of its packing would otherwise rewrite the stored compaction log of the runs already there);
-nothing is copied when one would be. New pieces go to the first sweep.stored_runs folder; a
-run stored there in front of a same-named run in a later folder (one made under an earlier
-rule) is said to hide it (SweepPlan.shadowed), and the later copy is left as it was.
+nothing is copied when one would be. New pieces go to the first sweep.stored_runs folder, or
+to the one --into names (one of sweep.stored_runs: e.g. new seeds of a point below 3 beside
+its other seeds, in the folder the long7 rule left them in); a run stored in front of a
+same-named run in a later folder (one made under an earlier rule) is said to hide it
+(SweepPlan.shadowed), and the later copy is left as it was.
 """
 
 import copy
@@ -28,6 +31,13 @@ from rootsweep.plan.stored import StoreConflict, copy_pieces, plan_copies
 def main(argv):
     replace = "--replace" in argv
     argv = [a for a in argv if a != "--replace"]
+    into = None
+    if "--into" in argv:
+        k = argv.index("--into")
+        if k + 1 >= len(argv):
+            sys.exit("store_point: --into needs a folder, one of sweep.stored_runs")
+        into = argv[k + 1]
+        del argv[k:k + 2]
     if len(argv) < 2:
         sys.exit(__doc__)
     cfg = yaml.safe_load(open("config/config.yaml"))
@@ -43,8 +53,9 @@ def main(argv):
     todo = []
     for ratio in argv[1:]:
         try:
-            copies, notes = plan_copies(plan.point_pieces(float(ratio)), replace=replace)
-        except (StoreConflict, FileNotFoundError) as err:
+            copies, notes = plan_copies(plan.point_pieces(float(ratio), into),
+                                        replace=replace)
+        except (StoreConflict, FileNotFoundError, ValueError) as err:
             sys.exit(f"store_point: point {ratio}: {err}")
         todo += copies
         for _, dst in copies:

@@ -474,14 +474,22 @@ class SweepPlan:
                 unique.append(e)
         return unique, refused
 
-    def point_pieces(self, ratio):
-        """One point's files for the first sweep.stored_runs folder, as groups of (produced
-        file, committed copy) pairs: first the point's table (results/points/r<ratio>.md), then per run its
-        run file, job benchmark and log and its packing's compaction benchmark and log, each
-        under the stored folder's parent (points/, runs/, benchmarks/, logs/)."""
+    def point_pieces(self, ratio, into=None):
+        """One point's files for the first sweep.stored_runs folder (or into, another of
+        them), as groups of (produced file, committed copy) pairs: first the point's table
+        (results/points/r<ratio>.md), then per run its run file, job benchmark and log and its
+        packing's compaction benchmark and log, each under the stored folder's parent
+        (points/, runs/, benchmarks/, logs/)."""
         if not self.stored_runs:
             raise ValueError("sweep.stored_runs is not set: no folder to store a point in")
-        top = os.path.dirname(os.path.normpath(self.stored_runs))
+        folder = self.stored_runs
+        if into is not None:
+            known = [os.path.normpath(f) for f in self.stored_folders]
+            if os.path.normpath(into) not in known:
+                raise ValueError(f"{into!r} is not one of sweep.stored_runs "
+                                 f"{self.stored_folders}: no folder to store a point in")
+            folder = self.stored_folders[known.index(os.path.normpath(into))]
+        top = os.path.dirname(os.path.normpath(folder))
         groups = [[(f"results/points/r{fmt(ratio)}.md",
                     os.path.join(top, "points", f"r{fmt(ratio)}.md"))]]
         runs = [self.seed_run_path(e["mode"], e["ratio"], e["seed"])
@@ -489,7 +497,7 @@ class SweepPlan:
         for run in runs + self.sector_test_runs(ratio):
             stem = os.path.splitext(os.path.basename(run))[0]
             pack = packing_stem(stem)
-            group = [(run, os.path.join(self.stored_runs, os.path.basename(run)))]
+            group = [(run, os.path.join(folder, os.path.basename(run)))]
             for kind, name in (("benchmarks", f"{stem}.tsv"), ("logs", f"{stem}.log"),
                                ("benchmarks", f"compact_intruder_{pack}.tsv"),
                                ("logs", f"compact_intruder_{pack}.log")):
