@@ -18,6 +18,7 @@ same-named run in a later folder (one made under an earlier rule) is said to hid
 (SweepPlan.shadowed), and the later copy is left as it was.
 """
 
+import argparse
 import copy
 import sys
 
@@ -28,18 +29,22 @@ from rootsweep.plan import SweepPlan
 from rootsweep.plan.stored import StoreConflict, copy_pieces, plan_copies
 
 
+def parse(argv):
+    ap = argparse.ArgumentParser(prog="store_point", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("profile", help="the profile, e.g. config/converged.yaml")
+    ap.add_argument("ratios", nargs="+", help="the points' D_root/D50, each one of sweep.ratios")
+    ap.add_argument("--replace", action="store_true",
+                    help="overwrite stored pieces that differ (on purpose)")
+    ap.add_argument("--into", metavar="FOLDER", default=None,
+                    help="store into this sweep.stored_runs folder instead of the first")
+    return ap.parse_args(argv)
+
+
 def main(argv):
-    replace = "--replace" in argv
-    argv = [a for a in argv if a != "--replace"]
-    into = None
-    if "--into" in argv:
-        k = argv.index("--into")
-        if k + 1 >= len(argv):
-            sys.exit("store_point: --into needs a folder, one of sweep.stored_runs")
-        into = argv[k + 1]
-        del argv[k:k + 2]
-    if len(argv) < 2:
-        sys.exit(__doc__)
+    args = parse(argv)
+    replace, into = args.replace, args.into
+    argv = [args.profile] + args.ratios
     cfg = yaml.safe_load(open("config/config.yaml"))
     update_config(cfg, yaml.safe_load(open(argv[0])))
     plan = SweepPlan(copy.deepcopy(cfg))
